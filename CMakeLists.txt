@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.16)
+project(ascent_planner CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ASCENT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ASCENT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ascent_planner_core
+  CATKIN_DEPENDS roscpp std_msgs
+  DEPENDS EIGEN3)
+
+# ---------------------------------------------------------------------------------------------
+# Core library: the flight model and the optimizer. No ROS include, no ROS link (checked by
+# scripts/check_core_is_ros_free, run by scripts/test).
+add_library(ascent_planner_core
+  src/core/math.cpp
+  src/core/environment.cpp
+  src/core/vehicle.cpp
+  src/core/dynamics.cpp
+  src/core/integrator.cpp
+  src/core/config_loader.cpp
+  src/core/trajectory_csv.cpp)
+target_include_directories(ascent_planner_core PUBLIC include)
+target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)
+target_compile_definitions(ascent_planner_core PUBLIC EIGEN_MPL2_ONLY)
+
+# Command-line tool (no master needed): rosrun ascent_planner ascent_plan ...
+add_executable(ascent_plan src/cli/ascent_plan.cpp src/cli/model_report.cpp)
+target_link_libraries(ascent_plan ascent_planner_core nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_definitions(ascent_plan PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+target_compile_options(ascent_plan PRIVATE -Wall -Wextra)
+
+install(TARGETS ascent_planner_core ascent_plan
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ascent_planner/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_model
+    test/test_atmosphere_wind.cpp
+    test/test_vehicle.cpp
+    test/test_dynamics.cpp
+    test/test_config.cpp
+    test/test_main.cpp)
+  target_link_libraries(test_model ascent_planner_core)
+  target_compile_definitions(test_model PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endif()

@@ -1,0 +1,147 @@
+// ascent_plan: the command line over the ascent_planner core library. It needs no ROS master.
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/io/trajectory_csv.h"
+#include "ascent_planner/vehicle/trim_solver.h"
+#include "cli_common.h"
+
+using namespace ascent_planner;
+using nlohmann::json;
+
+namespace {
+
+struct CommonOptions {
+  std::string config;
+  std::string wind;
+};
+
+void addCommon(CLI::App* sub, CommonOptions& o) {
+  sub->add_option("--config", o.config, "model configuration YAML (default: the package's config/via200.yaml)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--wind", o.wind, "wind model: none, jet_stream or profile:<name> (default: the config's wind.default)");
+}
+
+std::string configPath(const CommonOptions& o) {
+  return o.config.empty() ? cli::defaultConfigDir() + "/via200.yaml" : o.config;
+}
+
+int runTrim(const CommonOptions& o, double h, double gamma_deg) {
+  const PlannerConfig c = loadConfig(configPath(o));
+  const TrimSolver trim(c.model.airship, c.model.aerodynamics, c.model.atmosphere);
+  const TrimPoint p = trim.solve(h, deg2rad(gamma_deg));
+  if (!p.converged) {
+    std::cerr << "error: trim did not converge at altitude " << h << " m, gamma " << gamma_deg << " deg\n";
+    return 3;
+  }
+  json j = {{"altitude_m", h},
+            {"gamma_deg", gamma_deg},
+            {"speed_mps", p.speed_mps},
+            {"alpha_deg", rad2deg(p.alpha_rad)},
+            {"thrust_n", p.thrust_n},
+            {"climb_rate_mps", p.speed_mps * std::sin(deg2rad(gamma_deg))},
+            {"dthrust_dh_n_per_m", p.dthrust_dh},
+            {"dthrust_dgamma_n_per_rad", p.dthrust_dgamma},
+            {"iterations", p.iterations}};
+  std::cout << j.dump(2) << std::endl;
+  return 0;
+}
+
+int runEnvironment(const CommonOptions& o, double h) {
+  const cli::Loaded l = cli::loadModel(configPath(o), o.wind);
+  const AtmosphereSample a = l.model.atmosphere().at(h);
+  const WindSample w = l.model.wind().at(h);
+  json j = {{"altitude_m", h},
+            {"wind_model", l.model.wind().name()},
+            {"density_kgpm3", a.density_kgpm3},
+            {"temperature_k", a.temperature_k},
+            {"pressure_pa", a.pressure_pa},
+            {"ddensity_dh", a.ddensity_dh},
+            {"wind_east_mps", w.east_mps},
+            {"wind_north_mps", w.north_mps},
+            {"dwind_east_dh", w.deast_dh},
+            {"dwind_north_dh", w.dnorth_dh},
+            {"total_mass_kg", l.model.mass().at(a.density_kgpm3).total_mass_kg},
+            {"net_weight_n", l.model.mass().netWeight()},
+            {"max_thrust_level_n", l.model.thrust().maxThrust(h, 0.0).thrust_n}};
+  std::cout << j.dump(2) << std::endl;
+  return 0;
+}
+
+int runSimulate(const CommonOptions& o, const std::string& controls, const std::string& csv, double dt) {
+  const cli::Loaded l = cli::loadModel(configPath(o), o.wind);
+  const ControlSchedule schedule = readControlScheduleCsv(controls);
+  const double duration = schedule.endTime() - schedule.startTime();
+  const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
+  const Trajectory traj = simulate(l.model, l.config.boundary.initial, schedule, steps);
+  writeTrajectoryCsv(csv, l.model, traj);
+  const State& x = traj.states.back();
+  json j = {{"csv", csv},
+            {"steps", steps},
+            {"duration_s", duration},
+            {"wind_model", l.model.wind().name()},
+            {"final",
+             {{"speed_mps", x(kSpeed)},
+              {"gamma_deg", rad2deg(x(kGamma))},
+              {"heading_deg", rad2deg(x(kHeading))},
+              {"north_m", x(kNorth)},
+              {"east_m", x(kEast)},
+              {"altitude_m", x(kAltitude)}}}};
+  std::cout << j.dump(2) << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ascent_plan: optimal ascent of the VIA-200 stratospheric airship (no ROS master needed)"};
+  app.require_subcommand(1);
+
+  CommonOptions trim_o, env_o, sim_o, rep_o;
+  double trim_h = 0.0, trim_g = 0.0, env_h = 0.0, sim_dt = 10.0;
+  std::string sim_controls, sim_csv;
+
+  CLI::App* trim = app.add_subcommand("trim", "maximum-speed trimmed flight at (h, gamma), Sec. III.B; prints JSON");
+  addCommon(trim, trim_o);
+  trim->add_option("--altitude-m", trim_h, "altitude, m")->required()->check(CLI::Range(-500.0, 30000.0));
+  trim->add_option("--gamma-deg", trim_g, "flight path angle, deg")->required()->check(CLI::Range(-30.0, 30.0));
+
+  CLI::App* env = app.add_subcommand("environment", "atmosphere, wind and total mass at an altitude; prints JSON");
+  addCommon(env, env_o);
+  env->add_option("--altitude-m", env_h, "altitude, m")->required()->check(CLI::Range(-500.0, 32000.0));
+
+  CLI::App* sim = app.add_subcommand("simulate", "integrate Eqs. 4 and 9 from Eq. 24 under a control schedule");
+  addCommon(sim, sim_o);
+  sim->add_option("--controls", sim_controls, "CSV with columns time_s,throttle,alpha_rad,bank_rad (linear between rows)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sim->add_option("--csv", sim_csv, "trajectory CSV to write")->required();
+  sim->add_option("--dt-s", sim_dt, "RK4 step, s (default 10)")->check(CLI::PositiveNumber);
+
+  CLI::App* rep = app.add_subcommand("report", "the model report: trim speeds over altitude and a short climb");
+  addCommon(rep, rep_o);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (trim->parsed()) return runTrim(trim_o, trim_h, trim_g);
+    if (env->parsed()) return runEnvironment(env_o, env_h);
+    if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
+    if (rep->parsed()) {
+      cli::printModelReport(cli::loadModel(configPath(rep_o), rep_o.wind), std::cout);
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return 2;
+  }
+  return 1;
+}

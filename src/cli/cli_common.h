@@ -1,0 +1,28 @@
+// Shared pieces of the ascent_plan command line (not part of the library API).
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ascent_planner/dynamics/airship_dynamics.h"
+#include "ascent_planner/io/config_loader.h"
+
+namespace ascent_planner {
+namespace cli {
+
+/// The package's config directory (build-time default, overridable by ASCENT_PLANNER_CONFIG_DIR).
+std::string defaultConfigDir();
+
+/// Config plus a model in the chosen wind.
+struct Loaded {
+  PlannerConfig config;
+  AirshipDynamics model;
+};
+Loaded loadModel(const std::string& config_path, const std::string& wind_name);
+
+/// The model report printed by `ascent_plan report` and scripts/demo.
+void printModelReport(const Loaded& loaded, std::ostream& out);
+
+}  // namespace cli
+}  // namespace ascent_planner

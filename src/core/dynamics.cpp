@@ -1,0 +1,136 @@
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "ascent_planner/dynamics/airship_dynamics.h"
+#include "ascent_planner/dynamics/equations_of_motion.h"
+
+namespace ascent_planner {
+
+namespace {
+
+using Derivative = Eigen::Matrix<double, kStateDim + kControlDim, 1>;
+using AD = Eigen::AutoDiffScalar<Derivative>;
+
+void requirePositive(double v, const char* name) {
+  if (!std::isfinite(v) || !(v > 0.0))
+    throw std::invalid_argument(std::string(name) + " must be a positive finite number (got " + std::to_string(v) + ")");
+}
+void requireFraction(double v, const char* name) {
+  if (!std::isfinite(v) || !(v > 0.0) || v > 1.0)
+    throw std::invalid_argument(std::string(name) + " must lie in (0, 1] (got " + std::to_string(v) + ")");
+}
+
+}  // namespace
+
+void validate(const ModelParameters& p) {
+  requirePositive(p.airship.mass_kg, "airship.mass_kg");
+  requirePositive(p.airship.volume_m3, "airship.volume_m3");
+  requireFraction(p.airship.buoyancy_to_weight, "airship.buoyancy_to_weight");
+  requirePositive(p.airship.thrust_power_w, "airship.thrust_power_w");
+  requireFraction(p.airship.propeller_efficiency, "airship.propeller_efficiency");
+  requireFraction(p.airship.motor_efficiency, "airship.motor_efficiency");
+  requirePositive(p.airship.gravity_mps2, "airship.gravity_mps2");
+  for (double m : p.airship.added_mass_per_density_m3)
+    if (!std::isfinite(m) || m < 0.0) throw std::invalid_argument("airship.added_mass_per_density_m3 must be finite and >= 0");
+  for (double c : p.aerodynamics.lift)
+    if (!std::isfinite(c)) throw std::invalid_argument("aerodynamics.lift_coefficients must be finite");
+  for (double c : p.aerodynamics.drag)
+    if (!std::isfinite(c)) throw std::invalid_argument("aerodynamics.drag_coefficients must be finite");
+  requirePositive(p.atmosphere.sea_level_temperature_k, "atmosphere.sea_level_temperature_k");
+  requirePositive(p.atmosphere.sea_level_pressure_pa, "atmosphere.sea_level_pressure_pa");
+  requirePositive(p.atmosphere.gas_constant_j_per_kg_k, "atmosphere.gas_constant_j_per_kg_k");
+  requirePositive(p.atmosphere.gravity_mps2, "atmosphere.gravity_mps2");
+}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
+    : AirshipDynamics(p, std::move(wind), nullptr) {}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<const ThrustModel> thrust)
+    : parameters_(p), atmosphere_(p.atmosphere), aero_(p.aerodynamics, p.airship.volume_m3), mass_(p.airship),
+      thrust_(std::move(thrust)), wind_(wind ? std::move(wind) : std::make_shared<CalmWind>()) {
+  validate(p);
+  if (!thrust_)
+    thrust_ = std::make_shared<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table);
+}
+
+AirshipDynamics AirshipDynamics::withWind(WindModelPtr wind) const {
+  return AirshipDynamics(parameters_, std::move(wind), thrust_);
+}
+
+State AirshipDynamics::rates(const State& x, const Control& u) const {
+  const double h = x(kAltitude);
+  const AtmosphereSample atm = atmosphere_.at(h);
+  const WindSample w = wind_->at(h);
+  LocalEnvironment<double> env{atm.density_kgpm3,
+                               mass_.at(atm.density_kgpm3).total_mass_kg,
+                               w.north_mps,
+                               w.east_mps,
+                               w.dnorth_dh,
+                               w.deast_dh,
+                               thrust_->maxThrust(h, x(kGamma)).thrust_n};
+  return equationsOfMotion<double>(x, u, env, mass_.netWeight(), aero_.referenceArea(), parameters_.aerodynamics.lift,
+                                   parameters_.aerodynamics.drag);
+}
+
+State AirshipDynamics::rates(const State& x, const Control& u, StateMatrix& A, ControlMatrix& B) const {
+  constexpr int n = kStateDim + kControlDim;
+  Eigen::Matrix<AD, kStateDim, 1> xa;
+  Eigen::Matrix<AD, kControlDim, 1> ua;
+  for (int i = 0; i < kStateDim; ++i) xa(i) = AD(x(i), n, i);
+  for (int i = 0; i < kControlDim; ++i) ua(i) = AD(u(i), n, kStateDim + i);
+  const double h = x(kAltitude);
+  const AtmosphereSample atm = atmosphere_.at(h);
+  const WindSample w = wind_->at(h);
+  const ThrustSample th = thrust_->maxThrust(h, x(kGamma));
+  const Derivative& dh = xa(kAltitude).derivatives();
+  const MassSample ms = mass_.at(atm.density_kgpm3);
+  // Each sub-model contributes its value and its analytic slope (chain rule through h, gamma).
+  LocalEnvironment<AD> env{AD(atm.density_kgpm3, atm.ddensity_dh * dh),
+                           AD(ms.total_mass_kg, ms.dmass_drho * atm.ddensity_dh * dh),
+                           AD(w.north_mps, w.dnorth_dh * dh),
+                           AD(w.east_mps, w.deast_dh * dh),
+                           AD(w.dnorth_dh, w.d2north_dh2 * dh),
+                           AD(w.deast_dh, w.d2east_dh2 * dh),
+                           AD(th.thrust_n, th.dthrust_dh * dh + th.dthrust_dgamma * xa(kGamma).derivatives())};
+  const Eigen::Matrix<AD, kStateDim, 1> f =
+      equationsOfMotion<AD>(xa, ua, env, mass_.netWeight(), aero_.referenceArea(), parameters_.aerodynamics.lift,
+                            parameters_.aerodynamics.drag);
+  State out;
+  for (int i = 0; i < kStateDim; ++i) {
+    out(i) = f(i).value();
+    A.row(i) = f(i).derivatives().head<kStateDim>().transpose();
+    B.row(i) = f(i).derivatives().tail<kControlDim>().transpose();
+  }
+  return out;
+}
+
+FlightQuantities AirshipDynamics::quantities(const State& x, const Control& u) const {
+  FlightQuantities q;
+  const double h = x(kAltitude), V = x(kSpeed), g = x(kGamma), psi = x(kHeading);
+  q.atmosphere = atmosphere_.at(h);
+  q.wind = wind_->at(h);
+  q.total_mass_kg = mass_.at(q.atmosphere.density_kgpm3).total_mass_kg;
+  q.max_thrust_n = thrust_->maxThrust(h, g).thrust_n;
+  q.thrust_n = u(kThrottle) * q.max_thrust_n;
+  const double qS = 0.5 * q.atmosphere.density_kgpm3 * V * V * aero_.referenceArea();
+  q.lift_n = qS * aero_.lift(u(kAlpha)).value;
+  q.drag_n = qS * aero_.drag(u(kAlpha)).value;
+  q.climb_rate_mps = V * std::sin(g);
+  q.propulsive_power_w = q.thrust_n * V;
+  LocalEnvironment<double> env{q.atmosphere.density_kgpm3, q.total_mass_kg, q.wind.north_mps, q.wind.east_mps,
+                               q.wind.dnorth_dh, q.wind.deast_dh, q.max_thrust_n};
+  const WindVariation<double> wv = windVariation<double>(V, g, psi, u(kBank), env);
+  q.wind_variation_x = wv.wx;
+  q.wind_variation_y = wv.wy;
+  q.wind_variation_z = wv.wz;
+  q.inertial_velocity_north_mps = V * std::cos(g) * std::cos(psi) + q.wind.north_mps;
+  q.inertial_velocity_east_mps = V * std::cos(g) * std::sin(psi) + q.wind.east_mps;
+  q.inertial_velocity_up_mps = q.climb_rate_mps;
+  return q;
+}
+
+}  // namespace ascent_planner

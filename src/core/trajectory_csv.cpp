@@ -1,0 +1,99 @@
+#include "ascent_planner/io/trajectory_csv.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <vector>
+
+namespace ascent_planner {
+
+const char* const kTrajectoryCsvHeader =
+    "time_s,speed_mps,gamma_rad,heading_rad,north_m,east_m,altitude_m,throttle,thrust_n,alpha_rad,bank_rad,"
+    "wind_north_mps,wind_east_mps";
+
+void writeTrajectoryCsv(std::ostream& out, const AirshipDynamics& model, const Trajectory& traj) {
+  out << kTrajectoryCsvHeader << '\n' << std::setprecision(10);
+  for (std::size_t k = 0; k < traj.size(); ++k) {
+    const State& x = traj.states[k];
+    const Control& u = traj.controls[k];
+    const WindSample w = model.wind().at(x(kAltitude));
+    const double thrust = u(kThrottle) * model.thrust().maxThrust(x(kAltitude), x(kGamma)).thrust_n;
+    out << traj.time_s[k];
+    for (int i = 0; i < kStateDim; ++i) out << ',' << x(i);
+    out << ',' << u(kThrottle) << ',' << thrust << ',' << u(kAlpha) << ',' << u(kBank) << ',' << w.north_mps << ','
+        << w.east_mps << '\n';
+  }
+}
+
+void writeTrajectoryCsv(const std::string& path, const AirshipDynamics& model, const Trajectory& traj) {
+  std::ofstream f(path);
+  if (!f) throw InputFileError(path + ": cannot open for writing");
+  writeTrajectoryCsv(f, model, traj);
+  if (!f) throw InputFileError(path + ": write failed");
+}
+
+namespace {
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string field;
+  while (std::getline(ss, field, ',')) {
+    const auto b = field.find_first_not_of(" \t\r"), e = field.find_last_not_of(" \t\r");
+    out.push_back(b == std::string::npos ? "" : field.substr(b, e - b + 1));
+  }
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+}  // namespace
+
+ControlSchedule readControlScheduleCsv(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputFileError(path + ": cannot open file");
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> header;
+  while (std::getline(f, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    header = splitCsv(line);
+    break;
+  }
+  if (header.empty()) throw InputFileError(path + ": empty file (expected header time_s,throttle,alpha_rad,bank_rad)");
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  const char* names[4] = {"time_s", "throttle", "alpha_rad", "bank_rad"};
+  for (const char* n : names)
+    if (!col.count(n)) throw InputFileError(path + ":" + std::to_string(line_no) + ": missing column '" + n + "'");
+  std::vector<double> times;
+  std::vector<Control> controls;
+  while (std::getline(f, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    const std::vector<std::string> fields = splitCsv(line);
+    if (fields.size() != header.size())
+      throw InputFileError(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(header.size()) +
+                           " fields, found " + std::to_string(fields.size()));
+    double v[4];
+    for (int i = 0; i < 4; ++i) {
+      const std::string& s = fields[col[names[i]]];
+      std::size_t used = 0;
+      try {
+        v[i] = std::stod(s, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != s.size() || !std::isfinite(v[i]))
+        throw InputFileError(path + ":" + std::to_string(line_no) + ": column '" + names[i] + "' is not a number: '" + s + "'");
+    }
+    if (!times.empty() && !(v[0] > times.back()))
+      throw InputFileError(path + ":" + std::to_string(line_no) + ": time_s must strictly increase");
+    times.push_back(v[0]);
+    controls.push_back(Control(v[1], v[2], v[3]));
+  }
+  if (times.size() < 2) throw InputFileError(path + ": needs at least two rows of controls");
+  return ControlSchedule(times, controls);
+}
+
+}  // namespace ascent_planner
