@@ -36,14 +36,21 @@ add_library(ascent_planner_core
   src/core/dynamics.cpp
   src/core/integrator.cpp
   src/core/config_loader.cpp
-  src/core/trajectory_csv.cpp)
+  src/core/trajectory_csv.cpp
+  src/core/path_constraints.cpp
+  src/core/shooting_transcription.cpp
+  src/core/slsqp_solver.cpp
+  src/core/trajectory_verifier.cpp
+  src/core/ascent_planner.cpp
+  src/core/scenario_loader.cpp
+  src/core/feasibility_polish.cpp)
 target_include_directories(ascent_planner_core PUBLIC include)
-target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp NLopt::nlopt)
 target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)
 target_compile_definitions(ascent_planner_core PUBLIC EIGEN_MPL2_ONLY)
 
 # Command-line tool (no master needed): rosrun ascent_planner ascent_plan ...
-add_executable(ascent_plan src/cli/ascent_plan.cpp src/cli/model_report.cpp)
+add_executable(ascent_plan src/cli/ascent_plan.cpp src/cli/model_report.cpp src/cli/plan_json.cpp)
 target_link_libraries(ascent_plan ascent_planner_core nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(ascent_plan PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_compile_options(ascent_plan PRIVATE -Wall -Wextra)

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/io/scenario_loader.h"
+#include "ascent_planner/solver/ascent_planner.h"
 #include "ascent_planner/io/trajectory_csv.h"
 #include "ascent_planner/vehicle/trim_solver.h"
 #include "cli_common.h"
@@ -96,13 +98,54 @@ int runSimulate(const CommonOptions& o, const std::string& controls, const std::
   return 0;
 }
 
+struct SolveOptions {
+  std::string scenarios;
+  std::string scenario;
+  std::string csv;
+  int nodes = 41;
+  int steps = 1000;
+  double max_time_s = 60.0;
+  bool quiet = false;
+};
+
+void addSolveOptions(CLI::App* sub, SolveOptions& s) {
+  sub->add_option("--scenarios", s.scenarios, "scenario YAML (default: the package's config/scenarios.yaml)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--nodes", s.nodes, "control nodes of the final grid (default 41)");
+  sub->add_option("--steps", s.steps, "RK4 steps of the trajectory, at least (default 1000)");
+  sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default 60)");
+  sub->add_flag("--quiet", s.quiet, "no progress on stderr");
+}
+
+std::string scenariosPath(const SolveOptions& s) {
+  return s.scenarios.empty() ? cli::defaultConfigDir() + "/scenarios.yaml" : s.scenarios;
+}
+
+int runSolve(const CommonOptions& o, const SolveOptions& s) {
+  const PlannerConfig config = loadConfig(configPath(o));
+  const ScenarioSet set = loadScenarios(scenariosPath(s), config);
+  Scenario scenario = set.get(s.scenario.empty() ? set.default_name : s.scenario);
+  if (!o.wind.empty()) scenario.wind = o.wind;
+  const AirshipDynamics model(config.model, makeWind(config.wind, scenario.wind));
+  PlanOptions po;
+  po.nodes = s.nodes;
+  po.min_total_steps = s.steps;
+  po.max_time_s = s.max_time_s;
+  if (!s.quiet) po.on_iteration = cli::progressPrinter(std::cerr);
+  const PlanResult r = planAscent(model, scenario, po);
+  if (!s.csv.empty() && !r.trajectory.empty()) writeTrajectoryCsv(s.csv, model, r.trajectory);
+  std::cout << cli::planJson(r).dump(2) << std::endl;
+  return r.success ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"ascent_plan: optimal ascent of the VIA-200 stratospheric airship (no ROS master needed)"};
   app.require_subcommand(1);
 
-  CommonOptions trim_o, env_o, sim_o, rep_o;
+  CommonOptions trim_o, env_o, sim_o, rep_o, solve_o;
+  SolveOptions solve_s;
   double trim_h = 0.0, trim_g = 0.0, env_h = 0.0, sim_dt = 10.0;
   std::string sim_controls, sim_csv;
 
@@ -126,6 +169,12 @@ int main(int argc, char** argv) {
   CLI::App* rep = app.add_subcommand("report", "the model report: trim speeds over altitude and a short climb");
   addCommon(rep, rep_o);
 
+  CLI::App* solve = app.add_subcommand("solve", "solve one scenario (Eqs. 23-27); prints JSON, exit 0 only if verified");
+  addCommon(solve, solve_o);
+  addSolveOptions(solve, solve_s);
+  solve->add_option("--scenario", solve_s.scenario, "scenario name (default: the file's default)");
+  solve->add_option("--csv", solve_s.csv, "write the trajectory CSV here");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -135,6 +184,7 @@ int main(int argc, char** argv) {
     if (trim->parsed()) return runTrim(trim_o, trim_h, trim_g);
     if (env->parsed()) return runEnvironment(env_o, env_h);
     if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
+    if (solve->parsed()) return runSolve(solve_o, solve_s);
     if (rep->parsed()) {
       cli::printModelReport(cli::loadModel(configPath(rep_o), rep_o.wind), std::cout);
       return 0;

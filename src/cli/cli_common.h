@@ -7,6 +7,7 @@
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/io/config_loader.h"
+#include "ascent_planner/solver/ascent_planner.h"
 
 namespace ascent_planner {
 namespace cli {
@@ -23,6 +24,12 @@ Loaded loadModel(const std::string& config_path, const std::string& wind_name);
 
 /// The model report printed by `ascent_plan report` and scripts/demo.
 void printModelReport(const Loaded& loaded, std::ostream& out);
+
+/// The JSON object `solve` prints (keys are a public interface).
+nlohmann::json planJson(const PlanResult& r);
+
+/// Progress on a stream at most twice a second: iteration, cost, violation, elapsed time.
+std::function<bool(const IterationInfo&)> progressPrinter(std::ostream& out);
 
 }  // namespace cli
 }  // namespace ascent_planner

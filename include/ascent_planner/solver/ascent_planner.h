@@ -1,0 +1,88 @@
+/// @file ascent_planner.h
+/// @brief The optimal ascent (Sec. V): transcription, generic initial guess, coarse-to-fine
+///        continuation, SLSQP and the independent verification, behind one call.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ascent_planner/dynamics/airship_dynamics.h"
+#include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/solver/nlp_solver.h"
+#include "ascent_planner/solver/trajectory_verifier.h"
+#include "ascent_planner/transcription/scenario.h"
+#include "ascent_planner/transcription/shooting_transcription.h"
+
+namespace ascent_planner {
+
+struct PlanOptions {
+  int nodes = 41;              ///< control nodes of the final grid
+  int min_total_steps = 1000;  ///< RK4 steps of the returned trajectory, at least
+  int segments = 10;           ///< multiple-shooting segments (1: single shooting)
+  /// Largest scaled constraint violation the feasibility polish aims for after each SLSQP stage.
+  double polish_tolerance = 1e-9;
+  /// SLSQP restarts from the polished point while it is still infeasible (each within max_time_s).
+  int max_restarts = 4;
+  /// Coarse-to-fine grids solved first (each warm-starts the next); nodes below `nodes` only.
+  /// Empty by default: measured, an 11-node first stage led case 1 into a 4.59 h local minimum
+  /// and case 2 off its path (docs/RESULTS.md).
+  std::vector<int> continuation_nodes;
+  double max_time_s = 60.0;    ///< wall-clock limit of the whole plan
+  SolverOptions solver;        ///< tolerances (documented in nlp_solver.h)
+  VerificationTolerances tolerances;
+  /// Optional warm start (e.g. the previous plan when replanning): node times from 0 and controls.
+  std::optional<ControlSchedule> warm_start;
+  /// Progress of every major iteration; return false to cancel.
+  std::function<bool(const IterationInfo&)> on_iteration;
+};
+
+/// One solve of the continuation.
+struct StageReport {
+  int nodes = 0;
+  std::string status;
+  int iterations = 0;
+  int evaluations = 0;
+  double final_time_s = 0.0;
+  double solve_time_s = 0.0;
+};
+
+struct PlanResult {
+  bool success = false;        ///< converged AND verified
+  std::string status;          ///< solver status of the last stage, or a planner error
+  std::string message;         ///< why, in words
+  Scenario scenario;
+  ControlSchedule schedule;    ///< node controls (physical units) at node times
+  Trajectory trajectory;       ///< every RK4 step, re-integrated by the verifier
+  VerificationReport verification;
+  double final_time_s = 0.0;
+  double energy = 0.0;         ///< int 1/2 |u|^2 dt, s (throttle, radians)
+  double cost = 0.0;           ///< xi t_f + eta energy, s
+  int nodes = 0;
+  int steps = 0;
+  int iterations = 0;          ///< summed over stages
+  int evaluations = 0;
+  int gradient_evaluations = 0;
+  double solve_time_s = 0.0;
+  std::vector<StageReport> stages;
+};
+
+/// A guess: controls at node times and the trajectory they were flown on (its states seed the
+/// multiple-shooting segment starts).
+struct InitialGuess {
+  ControlSchedule controls;
+  Trajectory flown;
+};
+
+/// The generic initial guess: a closed-loop climb flown by a simple guidance law on the model
+/// itself (full throttle, angle of attack holding a climb angle, bank steering toward the target),
+/// sampled at the nodes. The same law for every scenario; no per-case tuning.
+InitialGuess initialGuess(const AirshipDynamics& model, const Scenario& scenario, int nodes);
+
+/// Plans the ascent. Never throws for a bad problem: failures come back with success = false.
+PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& options,
+                      NlpSolver* solver = nullptr);
+
+}  // namespace ascent_planner

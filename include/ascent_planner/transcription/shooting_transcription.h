@@ -1,0 +1,82 @@
+/// @file shooting_transcription.h
+/// @brief Direct shooting (Sec. IV.A): controls on a grid in normalized time tau = t/t_f, t_f a
+///        decision variable (Eq. 27), RK4 propagation with exact forward sensitivities, single
+///        shooting (segments = 1, the paper's method) or multiple shooting.
+#pragma once
+
+#include <vector>
+
+#include "ascent_planner/dynamics/airship_dynamics.h"
+#include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/dynamics/trajectory.h"
+#include "ascent_planner/solver/nlp_problem.h"
+#include "ascent_planner/transcription/path_constraints.h"
+#include "ascent_planner/transcription/scenario.h"
+
+namespace ascent_planner {
+
+struct TranscriptionOptions {
+  int nodes = 41;             ///< control nodes (nodes - 1 intervals); controls linear between nodes
+  int min_total_steps = 1000; ///< at least this many RK4 steps in all (steps per interval rounded up)
+  /// Shooting segments (each spans whole control intervals). 1 is the paper's single shooting;
+  /// more segments cut the growth of sensitivities along a lightly damped 5-hour climb (see
+  /// docs/RESULTS.md for the measurement behind the default).
+  int segments = 10;
+  double time_scale_s = 1e4;  ///< t_f is optimized as t_f / time_scale_s
+  double min_final_time_s = 600.0;
+  double max_final_time_s = 2.0e5;
+};
+
+/// Decision vector z = [Tr_0, a_0/a_max, phi_0/phi_max, ..., Tr_N, a_N/a_max, phi_N/phi_max,
+/// t_f/t_ref, x_1/s_x, ..., x_{S-1}/s_x] with x_s the state at the start of segment s and s_x the
+/// state scales. Cost (Eq. 23) J = xi t_f + eta int 1/2 |u|^2 dt, exact for linear-in-time
+/// controls, over t_ref. Equalities: continuity of each segment's end with the next start, then
+/// the terminal gamma, heading (wrapped to +-pi), north, east, altitude (Eq. 25; positions in km,
+/// angles in rad). Inequalities: each path constraint's maximum over the integration steps of
+/// each control interval (Eq. 26 at every step, aggregated per interval), over its scale.
+class ShootingTranscription final : public NlpProblem {
+ public:
+  ShootingTranscription(const AirshipDynamics& model, const Scenario& scenario, const TranscriptionOptions& options);
+
+  int numVariables() const override { return 3 * nodes_ + 1 + kStateDim * (segments() - 1); }
+  int numEqualities() const override { return kStateDim * (segments() - 1) + 5; }
+  int numInequalities() const override { return intervals() * static_cast<int>(constraints_.active().size()); }
+  Eigen::VectorXd lowerBounds() const override;
+  Eigen::VectorXd upperBounds() const override;
+  void evaluate(const Eigen::VectorXd& z, bool with_gradients, NlpEvaluation& out) override;
+
+  int nodes() const { return nodes_; }
+  int intervals() const { return nodes_ - 1; }
+  int segments() const { return static_cast<int>(segment_start_.size()); }
+  int stepsPerInterval() const { return steps_; }
+  int totalSteps() const { return steps_ * intervals(); }
+
+  /// Decision vector from node controls, t_f and a trajectory giving the segment start states
+  /// (interpolated at the segment start times; nullptr: replay the controls from x0).
+  Eigen::VectorXd encode(const std::vector<Control>& node_controls, double final_time_s,
+                         const Trajectory* states = nullptr) const;
+  double finalTime(const Eigen::VectorXd& z) const { return z(3 * nodes_) * opt_.time_scale_s; }
+  std::vector<Control> nodeControls(const Eigen::VectorXd& z) const;
+  /// Node times t_i = t_f i / (nodes - 1) and node controls.
+  ControlSchedule schedule(const Eigen::VectorXd& z) const;
+  /// State and control at every RK4 step as the NLP sees them (each segment from its own start).
+  Trajectory trajectory(const Eigen::VectorXd& z) const;
+  /// The energy integral int 1/2 |u|^2 dt (s) for linear-in-time controls.
+  double energy(const Eigen::VectorXd& z) const;
+  const PathConstraintSet& constraints() const { return constraints_; }
+
+ private:
+  Control controlScale() const;
+  int stateColumn(int segment) const { return 3 * nodes_ + 1 + kStateDim * (segment - 1); }
+  State segmentStart(const Eigen::VectorXd& z, int segment) const;
+
+  const AirshipDynamics& model_;
+  Scenario scenario_;
+  TranscriptionOptions opt_;
+  PathConstraintSet constraints_;
+  int nodes_, steps_;
+  std::vector<int> segment_start_;  ///< first interval of each segment
+  State state_scale_;
+};
+
+}  // namespace ascent_planner

@@ -1,0 +1,72 @@
+#include <chrono>
+#include <cstdio>
+#include <ostream>
+
+#include "cli_common.h"
+
+namespace ascent_planner {
+namespace cli {
+
+nlohmann::json planJson(const PlanResult& r) {
+  const VerificationReport& v = r.verification;
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageReport& s : r.stages)
+    stages.push_back({{"nodes", s.nodes},
+                      {"status", s.status},
+                      {"iterations", s.iterations},
+                      {"evaluations", s.evaluations},
+                      {"final_time_s", s.final_time_s},
+                      {"solve_time_s", s.solve_time_s}});
+  return {{"scenario", r.scenario.name},
+          {"success", r.success},
+          {"status", r.status},
+          {"message", r.message},
+          {"wind", r.scenario.wind},
+          {"xi", r.scenario.xi},
+          {"eta", r.scenario.eta},
+          {"gamma_limit", r.scenario.gamma_limit},
+          {"power_limit", r.scenario.power_limit},
+          {"final_time_s", r.final_time_s},
+          {"final_time_h", r.final_time_s / 3600.0},
+          {"energy", r.energy},
+          {"cost", r.cost},
+          {"max_violation", v.max_violation},
+          {"worst_constraint", v.worst_constraint},
+          {"terminal_position_error_m", v.terminal_position_error_m},
+          {"terminal_altitude_error_m", v.terminal_altitude_error_m},
+          {"terminal_gamma_error_deg", v.terminal_gamma_error_deg},
+          {"terminal_heading_error_deg", v.terminal_heading_error_deg},
+          {"max_north_m", v.max_north_m},
+          {"min_north_m", v.min_north_m},
+          {"max_east_m", v.max_east_m},
+          {"min_east_m", v.min_east_m},
+          {"max_altitude_m", v.max_altitude_m},
+          {"max_climb_rate_mps", v.max_climb_rate_mps},
+          {"max_descent_rate_mps", v.max_descent_rate_mps},
+          {"max_speed_mps", v.max_speed_mps},
+          {"max_abs_gamma_deg", v.max_abs_gamma_deg},
+          {"max_power_w", v.max_power_w},
+          {"nodes", r.nodes},
+          {"steps", r.steps},
+          {"iterations", r.iterations},
+          {"evaluations", r.evaluations},
+          {"solve_time_s", r.solve_time_s},
+          {"stages", stages}};
+}
+
+std::function<bool(const IterationInfo&)> progressPrinter(std::ostream& out) {
+  auto last = std::make_shared<double>(-1.0);
+  return [&out, last](const IterationInfo& i) {
+    if (i.elapsed_s - *last >= 0.5) {
+      *last = i.elapsed_s;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "[solve] iter %4d  evals %5d  cost %.6f  violation %.3e  elapsed %.2f s\n",
+                    i.iteration, i.evaluations, i.objective, i.max_violation, i.elapsed_s);
+      out << buf << std::flush;
+    }
+    return true;
+  };
+}
+
+}  // namespace cli
+}  // namespace ascent_planner
