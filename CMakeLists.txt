@@ -72,4 +72,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_main.cpp)
   target_link_libraries(test_model ascent_planner_core)
   target_compile_definitions(test_model PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+  catkin_add_gtest(test_solver test/test_solver.cpp test/test_main.cpp)
+  target_link_libraries(test_solver ascent_planner_core)
+  target_compile_definitions(test_solver PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
