@@ -13,17 +13,22 @@ if(ASCENT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp std_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
+  message_generation)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
+add_message_files(FILES PlanControls.msg PlanTrajectory.msg ReferenceState.msg)
+add_service_files(FILES PlanAscent.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ascent_planner_core
-  CATKIN_DEPENDS roscpp std_msgs
+  CATKIN_DEPENDS roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs message_runtime
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
@@ -55,7 +60,17 @@ target_link_libraries(ascent_plan ascent_planner_core nlohmann_json::nlohmann_js
 target_compile_definitions(ascent_plan PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_compile_options(ascent_plan PRIVATE -Wall -Wextra)
 
-install(TARGETS ascent_planner_core ascent_plan
+# ---------------------------------------------------------------------------------------------
+# ROS node: a thin layer over the core; all message conversion lives in src/ros/ros_conversions.cpp.
+add_library(ascent_planner_ros src/ros/ros_conversions.cpp src/ros/planner_node.cpp)
+target_include_directories(ascent_planner_ros PUBLIC include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ascent_planner_ros PUBLIC ascent_planner_core ${catkin_LIBRARIES})
+target_compile_definitions(ascent_planner_ros PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+add_dependencies(ascent_planner_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_executable(ascent_planner_node src/ros/ascent_planner_node.cpp)
+target_link_libraries(ascent_planner_node ascent_planner_ros)
+
+install(TARGETS ascent_planner_core ascent_planner_ros ascent_planner_node ascent_plan
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -76,4 +91,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_solver test/test_solver.cpp test/test_main.cpp)
   target_link_libraries(test_solver ascent_planner_core)
   target_compile_definitions(test_solver PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+  # Integration tests with their own master (rostest).
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_planner_node_ros test/planner_node.test test/test_planner_node.cpp)
+  target_include_directories(test_planner_node_ros PRIVATE include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+  target_link_libraries(test_planner_node_ros ascent_planner_ros ${catkin_LIBRARIES})
+  add_dependencies(test_planner_node_ros ascent_planner_node ${PROJECT_NAME}_generate_messages_cpp)
 endif()

@@ -1,5 +1,9 @@
 // ascent_plan: the command line over the ascent_planner core library. It needs no ROS master.
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <string>
 
@@ -138,6 +142,46 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   return r.success ? 0 : 1;
 }
 
+int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
+  const PlannerConfig config = loadConfig(configPath(o));
+  const ScenarioSet set = loadScenarios(scenariosPath(s), config);
+  struct Row {
+    std::string name;
+    PlanResult r;
+    std::vector<double> times;
+  };
+  std::vector<Row> rows;
+  for (const char* name : {"case1", "case2", "case3", "case4"}) {
+    const Scenario& sc = set.get(name);
+    const AirshipDynamics model(config.model, makeWind(config.wind, sc.wind));
+    PlanOptions po;
+    po.nodes = s.nodes;
+    po.min_total_steps = s.steps;
+    po.max_time_s = s.max_time_s;
+    Row row{name, {}, {}};
+    for (int k = 0; k < repeat; ++k) {  // cold start every time
+      row.r = planAscent(model, sc, po);
+      row.times.push_back(row.r.solve_time_s);
+    }
+    rows.push_back(std::move(row));
+  }
+  const double e2 = rows[1].r.energy;
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("| case | converged | t_f (h) | energy / case 2 | iterations | objective evals | gradient evals | "
+              "wall median (s) | wall min (s) | wall max (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (Row& row : rows) {
+    std::sort(row.times.begin(), row.times.end());
+    const double med = row.times[row.times.size() / 2];
+    std::printf("| %s | %s | %.3f | %.3f | %d | %d | %d | %.2f | %.2f | %.2f |\n", row.name.c_str(),
+                row.r.success ? "yes" : "no", row.r.final_time_s / 3600.0, e2 > 0 ? row.r.energy / e2 : 0.0,
+                row.r.iterations, row.r.evaluations, row.r.gradient_evaluations, med, row.times.front(), row.times.back());
+  }
+  std::printf("\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, %d run(s) per case\n",
+              ru.ru_maxrss / 1024.0, s.nodes, s.steps, repeat);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -175,6 +219,14 @@ int main(int argc, char** argv) {
   solve->add_option("--scenario", solve_s.scenario, "scenario name (default: the file's default)");
   solve->add_option("--csv", solve_s.csv, "write the trajectory CSV here");
 
+  CommonOptions bench_o;
+  SolveOptions bench_s;
+  int bench_repeat = 1;
+  CLI::App* bench = app.add_subcommand("bench", "solve cases 1-4 from cold start and print a timing table (Markdown)");
+  addCommon(bench, bench_o);
+  addSolveOptions(bench, bench_s);
+  bench->add_option("--repeat", bench_repeat, "runs per case (default 1)")->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -185,6 +237,7 @@ int main(int argc, char** argv) {
     if (env->parsed()) return runEnvironment(env_o, env_h);
     if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
     if (solve->parsed()) return runSolve(solve_o, solve_s);
+    if (bench->parsed()) return runBench(bench_o, bench_s, bench_repeat);
     if (rep->parsed()) {
       cli::printModelReport(cli::loadModel(configPath(rep_o), rep_o.wind), std::cout);
       return 0;

@@ -1,0 +1,199 @@
+#include "ascent_planner/ros/ros_conversions.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ascent_planner {
+namespace ros_conversions {
+
+geometry_msgs::Point toEnuPoint(const State& x) {
+  geometry_msgs::Point p;
+  p.x = x(kEast);
+  p.y = x(kNorth);
+  p.z = x(kAltitude);
+  return p;
+}
+
+geometry_msgs::Quaternion toEnuOrientation(const State& x) {
+  // ZYX Euler (yaw, pitch, roll) with ENU yaw = pi/2 - psi and pitch = gamma nose up. In a
+  // right-handed ENU body frame (x forward, y left, z up) nose-up is a negative rotation about y.
+  const double yaw = kPi / 2.0 - x(kHeading), pitch = -x(kGamma);
+  const double cy = std::cos(0.5 * yaw), sy = std::sin(0.5 * yaw), cp = std::cos(0.5 * pitch), sp = std::sin(0.5 * pitch);
+  geometry_msgs::Quaternion q;
+  q.w = cy * cp;
+  q.x = -sy * sp;
+  q.y = cy * sp;
+  q.z = sy * cp;
+  return q;
+}
+
+nav_msgs::Path toPath(const Trajectory& traj, const std::string& frame_id, const ros::Time& start) {
+  nav_msgs::Path path;
+  path.header.frame_id = frame_id;
+  path.header.stamp = start;
+  path.poses.reserve(traj.size());
+  for (std::size_t k = 0; k < traj.size(); ++k) {
+    geometry_msgs::PoseStamped p;
+    p.header.frame_id = frame_id;
+    p.header.stamp = start + ros::Duration(traj.time_s[k]);
+    p.pose.position = toEnuPoint(traj.states[k]);
+    p.pose.orientation = toEnuOrientation(traj.states[k]);
+    path.poses.push_back(p);
+  }
+  return path;
+}
+
+PlanControls toPlanControls(const AirshipDynamics& model, const PlanResult& plan) {
+  PlanControls c;
+  if (plan.schedule.times().empty()) return c;
+  const ControlSchedule& s = plan.schedule;
+  for (std::size_t i = 0; i < s.times().size(); ++i) {
+    const double t = s.times()[i];
+    const Control& u = s.controls()[i];
+    // Thrust on the planned trajectory at the node time (nearest step).
+    double thrust = 0.0;
+    if (!plan.trajectory.empty()) {
+      const auto it = std::lower_bound(plan.trajectory.time_s.begin(), plan.trajectory.time_s.end(), t - 1e-9);
+      const std::size_t k = std::min<std::size_t>(it - plan.trajectory.time_s.begin(), plan.trajectory.size() - 1);
+      const State& x = plan.trajectory.states[k];
+      thrust = u(kThrottle) * model.thrust().maxThrust(x(kAltitude), x(kGamma)).thrust_n;
+    }
+    c.time_from_start.push_back(t);
+    c.throttle.push_back(u(kThrottle));
+    c.thrust.push_back(thrust);
+    c.alpha.push_back(u(kAlpha));
+    c.bank.push_back(u(kBank));
+  }
+  return c;
+}
+
+PlanTrajectory toTrajectory(const AirshipDynamics& model, const PlanResult& plan, const std::string& frame_id,
+                            const ros::Time& start) {
+  PlanTrajectory m;
+  m.header.frame_id = frame_id;
+  m.header.stamp = start;
+  m.scenario = plan.scenario.name;
+  const Trajectory& tr = plan.trajectory;
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    const State& x = tr.states[k];
+    const Control& u = tr.controls[k];
+    const FlightQuantities q = model.quantities(x, u);
+    m.time_from_start.push_back(tr.time_s[k]);
+    m.speed.push_back(x(kSpeed));
+    m.gamma.push_back(x(kGamma));
+    m.heading.push_back(x(kHeading));
+    m.north.push_back(x(kNorth));
+    m.east.push_back(x(kEast));
+    m.altitude.push_back(x(kAltitude));
+    m.climb_rate.push_back(q.climb_rate_mps);
+    m.wind_north.push_back(q.wind.north_mps);
+    m.wind_east.push_back(q.wind.east_mps);
+    m.wind_variation_x.push_back(q.wind_variation_x);
+    m.wind_variation_y.push_back(q.wind_variation_y);
+    m.wind_variation_z.push_back(q.wind_variation_z);
+    m.throttle.push_back(u(kThrottle));
+    m.thrust.push_back(q.thrust_n);
+    m.alpha.push_back(u(kAlpha));
+    m.bank.push_back(u(kBank));
+  }
+  return m;
+}
+
+visualization_msgs::MarkerArray toMarkers(const PlanResult& plan, const std::string& frame_id, const ros::Time& stamp) {
+  visualization_msgs::MarkerArray arr;
+  const ConstraintBounds& b = plan.scenario.bounds;
+  visualization_msgs::Marker box;
+  box.header.frame_id = frame_id;
+  box.header.stamp = stamp;
+  box.ns = "airspace";
+  box.id = 0;
+  box.type = visualization_msgs::Marker::LINE_LIST;
+  box.action = visualization_msgs::Marker::ADD;
+  box.pose.orientation.w = 1.0;
+  box.scale.x = 500.0;
+  box.color.r = 1.0;
+  box.color.g = 0.3;
+  box.color.a = 0.8;
+  const double xs[2] = {b.east_min_m, b.east_max_m}, ys[2] = {b.north_min_m, b.north_max_m},
+               zs[2] = {b.altitude_min_m, b.altitude_max_m};
+  auto corner = [&](int i, int j, int k) {
+    geometry_msgs::Point p;
+    p.x = xs[i];
+    p.y = ys[j];
+    p.z = zs[k];
+    return p;
+  };
+  for (int a = 0; a < 2; ++a)
+    for (int c = 0; c < 2; ++c) {  // the 12 edges of the box of Eq. 26
+      box.points.push_back(corner(0, a, c)), box.points.push_back(corner(1, a, c));
+      box.points.push_back(corner(a, 0, c)), box.points.push_back(corner(a, 1, c));
+      box.points.push_back(corner(a, c, 0)), box.points.push_back(corner(a, c, 1));
+    }
+  arr.markers.push_back(box);
+
+  visualization_msgs::Marker target = box;
+  target.ns = "target";
+  target.type = visualization_msgs::Marker::SPHERE;
+  target.points.clear();
+  target.pose.position.x = plan.scenario.boundary.target_east_m;
+  target.pose.position.y = plan.scenario.boundary.target_north_m;
+  target.pose.position.z = plan.scenario.boundary.target_altitude_m;
+  target.scale.x = target.scale.y = target.scale.z = 3000.0;
+  target.color.r = 0.1;
+  target.color.g = 0.9;
+  target.color.b = 0.1;
+  target.color.a = 1.0;
+  arr.markers.push_back(target);
+
+  visualization_msgs::Marker path = box;
+  path.ns = "path";
+  path.type = visualization_msgs::Marker::LINE_STRIP;
+  path.points.clear();
+  path.scale.x = 300.0;
+  const Trajectory& tr = plan.trajectory;
+  const std::size_t stride = std::max<std::size_t>(1, tr.size() / 2000);
+  for (std::size_t k = 0; k < tr.size(); k += stride) {
+    path.points.push_back(toEnuPoint(tr.states[k]));
+    std_msgs::ColorRGBA col;  // blue at idle, red at full throttle
+    col.r = static_cast<float>(tr.controls[k](kThrottle));
+    col.g = 0.2f;
+    col.b = static_cast<float>(1.0 - tr.controls[k](kThrottle));
+    col.a = 1.0f;
+    path.colors.push_back(col);
+  }
+  if (!path.points.empty()) arr.markers.push_back(path);
+  return arr;
+}
+
+ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan, double t, const std::string& frame_id,
+                           const ros::Time& stamp) {
+  ReferenceState r;
+  r.header.frame_id = frame_id;
+  r.header.stamp = stamp;
+  const Trajectory& tr = plan.trajectory;
+  if (tr.empty()) return r;
+  t = std::max(0.0, std::min(t, tr.time_s.back()));
+  const auto it = std::upper_bound(tr.time_s.begin(), tr.time_s.end(), t);
+  const std::size_t k1 = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.time_s.begin(), 1), tr.size() - 1), k0 = k1 - 1;
+  const double w = tr.time_s[k1] > tr.time_s[k0] ? (t - tr.time_s[k0]) / (tr.time_s[k1] - tr.time_s[k0]) : 0.0;
+  const State x = (1 - w) * tr.states[k0] + w * tr.states[k1];
+  const Control u = plan.schedule.at(t);
+  const FlightQuantities q = model.quantities(x, u);
+  r.time_from_start = t;
+  r.speed = x(kSpeed);
+  r.gamma = x(kGamma);
+  r.heading = x(kHeading);
+  r.position = toEnuPoint(x);
+  r.inertial_velocity.x = q.inertial_velocity_east_mps;
+  r.inertial_velocity.y = q.inertial_velocity_north_mps;
+  r.inertial_velocity.z = q.inertial_velocity_up_mps;
+  r.throttle = u(kThrottle);
+  r.thrust = q.thrust_n;
+  r.alpha = u(kAlpha);
+  r.bank = u(kBank);
+  r.final = t >= tr.time_s.back();
+  return r;
+}
+
+}  // namespace ros_conversions
+}  // namespace ascent_planner
