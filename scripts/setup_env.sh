@@ -29,9 +29,19 @@ ascent_install_missing() {
 }
 
 # ascent_build DIR [extra cmake args...]
+# The package is the repository root, and rosrun ignores executables under <package>/build/, so
+# the devel space of build/ lives in .devel/ with build/devel a link to it: after a build,
+# `source build/devel/setup.bash` makes rosrun and roslaunch find the package.
 ascent_build() {
   local dir="$1"; shift
-  cmake -S "$ROOT" -B "$dir" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release "$@" >"$dir.cmake.log" 2>&1 \
-    || { cat "$dir.cmake.log"; return 1; }
+  local extra=()
+  mkdir -p "$dir"
+  if [ "$dir" = "$ROOT/build" ]; then
+    extra=(-DCATKIN_DEVEL_PREFIX="$ROOT/.devel")
+    if [ -d "$dir/devel" ] && [ ! -L "$dir/devel" ]; then rm -rf "$dir/devel"; fi
+    ln -sfn ../.devel "$dir/devel"
+  fi
+  cmake -S "$ROOT" -B "$dir" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release "${extra[@]}" "$@" \
+    >"$dir.cmake.log" 2>&1 || { cat "$dir.cmake.log"; return 1; }
   cmake --build "$dir" -- -j"$(nproc)"
 }

@@ -37,10 +37,10 @@ std::string configPath(const CommonOptions& o) {
   return o.config.empty() ? cli::defaultConfigDir() + "/via200.yaml" : o.config;
 }
 
-int runTrim(const CommonOptions& o, double h, double gamma_deg) {
+int runTrim(const CommonOptions& o, double h, double gamma_deg, double speed) {
   const PlannerConfig c = loadConfig(configPath(o));
   const TrimSolver trim(c.model.airship, c.model.aerodynamics, c.model.atmosphere);
-  const TrimPoint p = trim.solve(h, deg2rad(gamma_deg));
+  const TrimPoint p = speed > 0.0 ? trim.solveAtSpeed(h, deg2rad(gamma_deg), speed) : trim.solve(h, deg2rad(gamma_deg));
   if (!p.converged) {
     std::cerr << "error: trim did not converge at altitude " << h << " m, gamma " << gamma_deg << " deg\n";
     return 3;
@@ -50,6 +50,8 @@ int runTrim(const CommonOptions& o, double h, double gamma_deg) {
             {"speed_mps", p.speed_mps},
             {"alpha_deg", rad2deg(p.alpha_rad)},
             {"thrust_n", p.thrust_n},
+            {"thrust_power_w", p.thrust_n * p.speed_mps},
+            {"available_thrust_power_w", c.model.airship.propulsivePower()},
             {"climb_rate_mps", p.speed_mps * std::sin(deg2rad(gamma_deg))},
             {"dthrust_dh_n_per_m", p.dthrust_dh},
             {"dthrust_dgamma_n_per_rad", p.dthrust_dgamma},
@@ -190,13 +192,15 @@ int main(int argc, char** argv) {
 
   CommonOptions trim_o, env_o, sim_o, rep_o, solve_o;
   SolveOptions solve_s;
-  double trim_h = 0.0, trim_g = 0.0, env_h = 0.0, sim_dt = 10.0;
+  double trim_h = 0.0, trim_g = 0.0, trim_v = 0.0, env_h = 0.0, sim_dt = 10.0;
   std::string sim_controls, sim_csv;
 
   CLI::App* trim = app.add_subcommand("trim", "maximum-speed trimmed flight at (h, gamma), Sec. III.B; prints JSON");
   addCommon(trim, trim_o);
   trim->add_option("--altitude-m", trim_h, "altitude, m")->required()->check(CLI::Range(-500.0, 30000.0));
   trim->add_option("--gamma-deg", trim_g, "flight path angle, deg")->required()->check(CLI::Range(-30.0, 30.0));
+  trim->add_option("--speed-mps", trim_v, "trim at this speed instead of full power; reports the thrust power it needs")
+      ->check(CLI::Range(0.5, 60.0));
 
   CLI::App* env = app.add_subcommand("environment", "atmosphere, wind and total mass at an altitude; prints JSON");
   addCommon(env, env_o);
@@ -233,7 +237,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (trim->parsed()) return runTrim(trim_o, trim_h, trim_g);
+    if (trim->parsed()) return runTrim(trim_o, trim_h, trim_g, trim_v);
     if (env->parsed()) return runEnvironment(env_o, env_h);
     if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
     if (solve->parsed()) return runSolve(solve_o, solve_s);

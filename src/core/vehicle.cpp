@@ -75,6 +75,31 @@ TrimPoint TrimSolver::solve(double h, double gamma, double V, double alpha) cons
   return out;
 }
 
+TrimPoint TrimSolver::solveAtSpeed(double h, double gamma, double V) const {
+  const double W = airship_.netWeight(), qS = 0.5 * atmosphere_.at(h).density_kgpm3 * V * V * aero_.referenceArea();
+  TrimPoint out;
+  out.speed_mps = V;
+  double a = 0.05;
+  // T(a) from the axial equation; Newton on the normal equation in alpha.
+  auto residual = [&](double al, double& T) {
+    T = (qS * aero_.drag(al).value + W * std::sin(gamma)) / std::cos(al);
+    return T * std::sin(al) + qS * aero_.lift(al).value - W * std::cos(gamma);
+  };
+  for (out.iterations = 0; out.iterations < 60; ++out.iterations) {
+    double T, T2;
+    const double f = residual(a, T);
+    if (std::abs(f) < 1e-9 * W) {
+      out.converged = true;
+      out.thrust_n = T;
+      break;
+    }
+    const double d = 1e-7, df = (residual(a + d, T2) - f) / d;
+    a -= f / df;
+  }
+  out.alpha_rad = a;
+  return out;
+}
+
 ThrustModel::ThrustModel(const TrimSolver& trim, const ThrustTableParameters& g) : grid_(g) {
   if (!(g.altitude_step_m > 0.0) || !(g.gamma_step_deg > 0.0) || !(g.altitude_max_m > g.altitude_min_m) ||
       !(g.gamma_max_deg > g.gamma_min_deg))

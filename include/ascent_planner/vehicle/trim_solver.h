@@ -31,6 +31,9 @@ class TrimSolver {
   /// @param guess_speed_mps, guess_alpha_rad starting point (a neighbouring trim is best).
   TrimPoint solve(double altitude_m, double gamma_rad, double guess_speed_mps = 10.0,
                   double guess_alpha_rad = 0.03) const;
+  /// Steady flight at a given speed: (alpha, T) from the two force equations alone; T V is then
+  /// the thrust power that speed needs (compare P eta_p eta_m). Sensitivities are left at 0.
+  TrimPoint solveAtSpeed(double altitude_m, double gamma_rad, double speed_mps) const;
 
  private:
   AirshipParameters airship_;
