@@ -25,13 +25,11 @@ TEST_P(IsaCheck, MatchesPublishedValues) {
   EXPECT_NEAR(s.temperature_k, e.T, 0.01);
   if (e.p > 0.0) EXPECT_NEAR(s.pressure_pa, e.p, 5e-4 * e.p);
 }
-INSTANTIATE_TEST_SUITE_P(StandardAtmosphere, IsaCheck,
-                         ::testing::Values(IsaPoint{0.0, 1.2250, 288.15, 101325.0},
-                                           IsaPoint{5000.0, 0.73612, 255.65, 54019.9},
-                                           IsaPoint{11000.0, 0.36392, 216.65, 22632.1},
-                                           IsaPoint{15000.0, 0.19367, 216.65, 12044.6},
-                                           IsaPoint{20000.0, 0.08803, 216.65, 5474.89},
-                                           IsaPoint{24000.0, 0.04627, 220.65, 0.0}));
+INSTANTIATE_TEST_SUITE_P(
+    StandardAtmosphere, IsaCheck,
+    ::testing::Values(IsaPoint{0.0, 1.2250, 288.15, 101325.0}, IsaPoint{5000.0, 0.73612, 255.65, 54019.9},
+                      IsaPoint{11000.0, 0.36392, 216.65, 22632.1}, IsaPoint{15000.0, 0.19367, 216.65, 12044.6},
+                      IsaPoint{20000.0, 0.08803, 216.65, 5474.89}, IsaPoint{24000.0, 0.04627, 220.65, 0.0}));
 
 TEST(Atmosphere, DensitySlopeMatchesFiniteDifference) {
   const StandardAtmosphere atm;

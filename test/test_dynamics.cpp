@@ -1,8 +1,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/dynamics/numdiff.h"

@@ -65,7 +65,8 @@ TEST(PlannerNode, PlansCase1WithinThePapersTolerances) {
   EXPECT_EQ(r.path.header.frame_id, "map");
   EXPECT_EQ(r.path.poses.size(), r.trajectory.time_from_start.size());
   EXPECT_NEAR((r.path.poses.back().header.stamp - r.path.header.stamp).toSec(), r.final_time, 1e-3);
-  for (std::size_t k = 1; k < r.path.poses.size(); ++k) ASSERT_GT(r.path.poses[k].header.stamp, r.path.poses[k - 1].header.stamp);
+  for (std::size_t k = 1; k < r.path.poses.size(); ++k)
+    ASSERT_GT(r.path.poses[k].header.stamp, r.path.poses[k - 1].header.stamp);
   EXPECT_EQ(r.controls.time_from_start.size(), 41u);
   EXPECT_NEAR(r.controls.time_from_start.back(), r.final_time, 1e-6);
   EXPECT_GT(r.final_time, 3.5 * 3600.0);
@@ -79,8 +80,10 @@ TEST(PlannerNode, Case2GetsAClearAnswerAndAStampedPath) {
   EXPECT_FALSE(r.message.empty());
   EXPECT_EQ(r.path.header.frame_id, "map");
   EXPECT_FALSE(r.path.header.stamp.isZero());
-  if (r.success) expectAtTarget(r);
-  else EXPECT_NE(r.status, PlanAscent::Response::STATUS_SUCCESS);
+  if (r.success)
+    expectAtTarget(r);
+  else
+    EXPECT_NE(r.status, PlanAscent::Response::STATUS_SUCCESS);
 }
 
 struct BadRequest {
@@ -92,14 +95,37 @@ struct BadRequest {
 TEST(PlannerNode, BadInputGetsAClearAnswerAndTheNodeLivesOn) {
   const std::vector<BadRequest> bad = {
       {"unknown scenario", "scenario", [](PlanAscent::Request& r) { r.scenario = "case9"; }},
-      {"NaN weight", "xi", [](PlanAscent::Request& r) { r.override_weights = true; r.xi = NAN; r.eta = 0; }},
-      {"negative weight", "eta", [](PlanAscent::Request& r) { r.override_weights = true; r.xi = 1; r.eta = -1; }},
+      {"NaN weight", "xi",
+       [](PlanAscent::Request& r) {
+         r.override_weights = true;
+         r.xi = NAN;
+         r.eta = 0;
+       }},
+      {"negative weight", "eta",
+       [](PlanAscent::Request& r) {
+         r.override_weights = true;
+         r.xi = 1;
+         r.eta = -1;
+       }},
       {"target above the ceiling", "target.altitude_m",
-       [](PlanAscent::Request& r) { r.use_target = true; r.target_altitude = 25000; r.target_heading = 1.5 * kPi; }},
+       [](PlanAscent::Request& r) {
+         r.use_target = true;
+         r.target_altitude = 25000;
+         r.target_heading = 1.5 * kPi;
+       }},
       {"target outside the airspace", "target.east_m",
-       [](PlanAscent::Request& r) { r.use_target = true; r.target_altitude = 20000; r.target_east = 300000; }},
+       [](PlanAscent::Request& r) {
+         r.use_target = true;
+         r.target_altitude = 20000;
+         r.target_east = 300000;
+       }},
       {"initial state outside the bounds", "initial_state.altitude_m",
-       [](PlanAscent::Request& r) { r.use_initial_state = true; r.initial_speed = 10; r.initial_heading = 1.5 * kPi; r.initial_altitude = 30000; }},
+       [](PlanAscent::Request& r) {
+         r.use_initial_state = true;
+         r.initial_speed = 10;
+         r.initial_heading = 1.5 * kPi;
+         r.initial_altitude = 30000;
+       }},
       {"zero nodes", "nodes", [](PlanAscent::Request& r) { r.nodes = 0; }},
       {"absurd nodes", "nodes", [](PlanAscent::Request& r) { r.nodes = 100000; }},
       {"unknown wind profile", "wind", [](PlanAscent::Request& r) { r.wind = "profile:monsoon"; }},
@@ -126,9 +152,9 @@ TEST(PlannerNode, LatchedTopicsReachALateSubscriber) {
     if (!m->poses.empty()) ++paths;
   });
   auto s2 = nh.subscribe<ascent_planner::PlanTrajectory>("/ascent_planner/trajectory", 1,
-                                                        [&](const ascent_planner::PlanTrajectory::ConstPtr& m) {
-                                                          if (!m->altitude.empty()) ++trajs;
-                                                        });
+                                                         [&](const ascent_planner::PlanTrajectory::ConstPtr& m) {
+                                                           if (!m->altitude.empty()) ++trajs;
+                                                         });
   auto s3 = nh.subscribe<visualization_msgs::MarkerArray>("/ascent_planner/markers", 1,
                                                           [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
                                                             if (m->markers.size() >= 3) ++markers;

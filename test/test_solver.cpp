@@ -66,7 +66,8 @@ TEST_P(TranscriptionGradients, MatchFiniteDifferences) {
       // 1e-3 of the row scale: a missing term or a sign error is O(1); central differences over a
       // whole trajectory with a clamped thrust table (|gamma| = 10 deg) reach ~1e-4 here. The
       // model and RK4-step Jacobians are checked to 1e-7 / 1e-4 in test_dynamics.
-      if ((analytic.row(r) - fd.row(r)).cwiseAbs().maxCoeff() <= 1e-3 * scale) ++rows_ok;
+      if ((analytic.row(r) - fd.row(r)).cwiseAbs().maxCoeff() <= 1e-3 * scale)
+        ++rows_ok;
       else if (r <= static_cast<int>(e.equalities.size()))  // objective and equalities are smooth
         ADD_FAILURE() << "row " << r << " analytic " << analytic.row(r) << "\nfd " << fd.row(r);
     }
@@ -169,8 +170,8 @@ TEST_P(PaperCases, SuccessImpliesVerifiedTrajectory) {
   po.max_time_s = 30.0;
   const PlanResult r = planAscent(m, sc, po);
   const VerificationReport v = verifyPlan(m, sc, r.schedule, r.steps);
-  EXPECT_EQ(r.success, v.ok() && r.nodes == po.nodes && (r.status == "FTOL_REACHED" || r.status == "XTOL_REACHED" ||
-                                                          r.status == "SUCCESS"))
+  EXPECT_EQ(r.success, v.ok() && r.nodes == po.nodes &&
+                           (r.status == "FTOL_REACHED" || r.status == "XTOL_REACHED" || r.status == "SUCCESS"))
       << r.message;
   EXPECT_FALSE(r.message.empty());
   if (!r.success)

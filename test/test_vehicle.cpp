@@ -37,8 +37,7 @@ TEST(TrimSolver, SensitivitiesMatchFiniteDifferences) {
       const TrimPoint p = trim.solve(h, deg2rad(g));
       const double dh = 1.0, dg = 1e-5;
       const double fdh = (trim.solve(h + dh, deg2rad(g)).thrust_n - trim.solve(h - dh, deg2rad(g)).thrust_n) / (2 * dh);
-      const double fdg =
-          (trim.solve(h, deg2rad(g) + dg).thrust_n - trim.solve(h, deg2rad(g) - dg).thrust_n) / (2 * dg);
+      const double fdg = (trim.solve(h, deg2rad(g) + dg).thrust_n - trim.solve(h, deg2rad(g) - dg).thrust_n) / (2 * dg);
       EXPECT_NEAR(p.dthrust_dh, fdh, 1e-5 * std::abs(fdh) + 1e-9);
       EXPECT_NEAR(p.dthrust_dgamma, fdg, 1e-5 * std::abs(fdg) + 1e-6);
     }
@@ -55,18 +54,20 @@ TEST(ThrustModel, TableMatchesTrimBetweenNodesAndIsSmooth) {
       EXPECT_NEAR(s.thrust_n, exact, 1e-4 * exact) << h << " " << g;
       const double dh = 0.5, dg = 1e-6;
       EXPECT_NEAR(s.dthrust_dh,
-                  (model.thrust().maxThrust(h + dh, deg2rad(g)).thrust_n - model.thrust().maxThrust(h - dh, deg2rad(g)).thrust_n) /
+                  (model.thrust().maxThrust(h + dh, deg2rad(g)).thrust_n -
+                   model.thrust().maxThrust(h - dh, deg2rad(g)).thrust_n) /
                       (2 * dh),
                   1e-6 + 1e-5 * std::abs(s.dthrust_dh));
       EXPECT_NEAR(s.dthrust_dgamma,
-                  (model.thrust().maxThrust(h, deg2rad(g) + dg).thrust_n - model.thrust().maxThrust(h, deg2rad(g) - dg).thrust_n) /
+                  (model.thrust().maxThrust(h, deg2rad(g) + dg).thrust_n -
+                   model.thrust().maxThrust(h, deg2rad(g) - dg).thrust_n) /
                       (2 * dg),
                   1e-3 + 1e-5 * std::abs(s.dthrust_dgamma));
     }
   // Across a cell edge the slope is continuous (no kink for a line search to stall on).
   const double edge = 10000.0;
-  EXPECT_NEAR(model.thrust().maxThrust(edge - 1e-6, 0.05).dthrust_dh, model.thrust().maxThrust(edge + 1e-6, 0.05).dthrust_dh,
-              1e-6);
+  EXPECT_NEAR(model.thrust().maxThrust(edge - 1e-6, 0.05).dthrust_dh,
+              model.thrust().maxThrust(edge + 1e-6, 0.05).dthrust_dh, 1e-6);
   // gamma is clamped to the table: held beyond +-10 deg.
   EXPECT_DOUBLE_EQ(model.thrust().maxThrust(5000.0, deg2rad(14.0)).thrust_n,
                    model.thrust().maxThrust(5000.0, deg2rad(10.0)).thrust_n);
@@ -77,8 +78,8 @@ TEST(MassModel, AddedMassFollowsEquation5) {
   const AirshipDynamics model(m, nullptr);
   const double m0 = model.mass().at(model.atmosphere().at(0.0).density_kgpm3).total_mass_kg;
   const double m20 = model.mass().at(model.atmosphere().at(20000.0).density_kgpm3).total_mass_kg;
-  EXPECT_NEAR(m0 / 1000.0, 645.0, 0.5);   // MODEL-NOTES: about 645 t at sea level
-  EXPECT_NEAR(m20 / 1000.0, 66.5, 0.2);   // and 66.5 t at 20 km
+  EXPECT_NEAR(m0 / 1000.0, 645.0, 0.5);                // MODEL-NOTES: about 645 t at sea level
+  EXPECT_NEAR(m20 / 1000.0, 66.5, 0.2);                // and 66.5 t at 20 km
   EXPECT_NEAR(model.mass().netWeight(), 6392.0, 1.0);  // mg - B = 0.03 m g
 }
 

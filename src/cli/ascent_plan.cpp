@@ -12,8 +12,8 @@
 
 #include "ascent_planner/dynamics/rk4_integrator.h"
 #include "ascent_planner/io/scenario_loader.h"
-#include "ascent_planner/solver/ascent_planner.h"
 #include "ascent_planner/io/trajectory_csv.h"
+#include "ascent_planner/solver/ascent_planner.h"
 #include "ascent_planner/vehicle/trim_solver.h"
 #include "cli_common.h"
 
@@ -30,7 +30,8 @@ struct CommonOptions {
 void addCommon(CLI::App* sub, CommonOptions& o) {
   sub->add_option("--config", o.config, "model configuration YAML (default: the package's config/via200.yaml)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--wind", o.wind, "wind model: none, jet_stream or profile:<name> (default: the config's wind.default)");
+  sub->add_option("--wind", o.wind,
+                  "wind model: none, jet_stream or profile:<name> (default: the config's wind.default)");
 }
 
 std::string configPath(const CommonOptions& o) {
@@ -170,14 +171,16 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
   const double e2 = rows[1].r.energy;
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
-  std::printf("| case | converged | t_f (h) | energy / case 2 | iterations | objective evals | gradient evals | "
-              "wall median (s) | wall min (s) | wall max (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| case | converged | t_f (h) | energy / case 2 | iterations | objective evals | gradient evals | "
+      "wall median (s) | wall min (s) | wall max (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (Row& row : rows) {
     std::sort(row.times.begin(), row.times.end());
     const double med = row.times[row.times.size() / 2];
     std::printf("| %s | %s | %.3f | %.3f | %d | %d | %d | %.2f | %.2f | %.2f |\n", row.name.c_str(),
                 row.r.success ? "yes" : "no", row.r.final_time_s / 3600.0, e2 > 0 ? row.r.energy / e2 : 0.0,
-                row.r.iterations, row.r.evaluations, row.r.gradient_evaluations, med, row.times.front(), row.times.back());
+                row.r.iterations, row.r.evaluations, row.r.gradient_evaluations, med, row.times.front(),
+                row.times.back());
   }
   std::printf("\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, %d run(s) per case\n",
               ru.ru_maxrss / 1024.0, s.nodes, s.steps, repeat);
@@ -208,7 +211,8 @@ int main(int argc, char** argv) {
 
   CLI::App* sim = app.add_subcommand("simulate", "integrate Eqs. 4 and 9 from Eq. 24 under a control schedule");
   addCommon(sim, sim_o);
-  sim->add_option("--controls", sim_controls, "CSV with columns time_s,throttle,alpha_rad,bank_rad (linear between rows)")
+  sim->add_option("--controls", sim_controls,
+                  "CSV with columns time_s,throttle,alpha_rad,bank_rad (linear between rows)")
       ->required()
       ->check(CLI::ExistingFile);
   sim->add_option("--csv", sim_csv, "trajectory CSV to write")->required();
@@ -217,7 +221,8 @@ int main(int argc, char** argv) {
   CLI::App* rep = app.add_subcommand("report", "the model report: trim speeds over altitude and a short climb");
   addCommon(rep, rep_o);
 
-  CLI::App* solve = app.add_subcommand("solve", "solve one scenario (Eqs. 23-27); prints JSON, exit 0 only if verified");
+  CLI::App* solve =
+      app.add_subcommand("solve", "solve one scenario (Eqs. 23-27); prints JSON, exit 0 only if verified");
   addCommon(solve, solve_o);
   addSolveOptions(solve, solve_s);
   solve->add_option("--scenario", solve_s.scenario, "scenario name (default: the file's default)");

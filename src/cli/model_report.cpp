@@ -31,17 +31,19 @@ void printModelReport(const Loaded& l, std::ostream& out) {
                 p.airship.netWeight(), p.airship.propulsivePower(), l.model.aerodynamics().referenceArea());
   out << buf;
   out << "\nMaximum-speed trim (T V = P eta_p eta_m), Sec. III.B\n";
-  out << "  h [km]  rho [kg/m3]  m_T [t]   gamma=-10: V [m/s]   gamma=0: V [m/s] alpha [deg] T [N]   gamma=+10: V [m/s]  hdot [m/s]\n";
+  out << "  h [km]  rho [kg/m3]  m_T [t]   gamma=-10: V [m/s]   gamma=0: V [m/s] alpha [deg] T [N]   gamma=+10: V "
+         "[m/s]  hdot [m/s]\n";
   for (int km = 0; km <= 24; km += 2) {
     const double h = km * 1000.0;
     const AtmosphereSample a = l.model.atmosphere().at(h);
     const TrimPoint d = trim.solve(h, deg2rad(-10.0)), z = trim.solve(h, 0.0), c = trim.solve(h, deg2rad(10.0));
-    std::snprintf(buf, sizeof buf, "  %6.1f  %11.5f  %7.1f   %18.2f   %16.2f %11.2f %7.0f   %18.2f  %10.2f\n", h / 1000.0,
-                  a.density_kgpm3, l.model.mass().at(a.density_kgpm3).total_mass_kg / 1000.0, d.speed_mps,
+    std::snprintf(buf, sizeof buf, "  %6.1f  %11.5f  %7.1f   %18.2f   %16.2f %11.2f %7.0f   %18.2f  %10.2f\n",
+                  h / 1000.0, a.density_kgpm3, l.model.mass().at(a.density_kgpm3).total_mass_kg / 1000.0, d.speed_mps,
                   z.speed_mps, rad2deg(z.alpha_rad), z.thrust_n, c.speed_mps, c.speed_mps * std::sin(deg2rad(10.0)));
     out << buf;
   }
-  out << "  paper: 8.184 m/s at sea level (Eq. 24), 20 m/s design speed at 20 km, 30.8 m/s at 24 km, -10 deg (Fig. 8)\n";
+  out << "  paper: 8.184 m/s at sea level (Eq. 24), 20 m/s design speed at 20 km, 30.8 m/s at 24 km, -10 deg (Fig. "
+         "8)\n";
 
   // A short climb: full throttle, the sea-level climbing-trim angle of attack, wings level.
   const TrimPoint c0 = trim.solve(0.0, deg2rad(10.0));
@@ -53,9 +55,9 @@ void printModelReport(const Loaded& l, std::ostream& out) {
   out << "  t [min]  V [m/s]  gamma [deg]  heading [deg]  north [km]  east [km]  h [m]  wind E [m/s]\n";
   for (std::size_t k = 0; k < traj.size(); k += 36) {
     const State& x = traj.states[k];
-    std::snprintf(buf, sizeof buf, "  %7.0f  %7.3f  %11.3f  %13.2f  %10.3f  %9.3f  %5.0f  %12.2f\n", traj.time_s[k] / 60.0,
-                  x(kSpeed), rad2deg(x(kGamma)), rad2deg(x(kHeading)), x(kNorth) / 1000.0, x(kEast) / 1000.0,
-                  x(kAltitude), l.model.wind().at(x(kAltitude)).east_mps);
+    std::snprintf(buf, sizeof buf, "  %7.0f  %7.3f  %11.3f  %13.2f  %10.3f  %9.3f  %5.0f  %12.2f\n",
+                  traj.time_s[k] / 60.0, x(kSpeed), rad2deg(x(kGamma)), rad2deg(x(kHeading)), x(kNorth) / 1000.0,
+                  x(kEast) / 1000.0, x(kAltitude), l.model.wind().at(x(kAltitude)).east_mps);
     out << buf;
   }
 }

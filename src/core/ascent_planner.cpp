@@ -51,15 +51,16 @@ InitialGuess initialGuess(const AirshipDynamics& m, const Scenario& s, int nodes
   double t = 0.0;
   for (; t < t_max; t += dt) {
     const double dist = std::hypot(bc.target_north_m - x(kNorth), bc.target_east_m - x(kEast));
-    const double psi_des = dist > 2000.0 ? std::atan2(bc.target_east_m - x(kEast), bc.target_north_m - x(kNorth))
-                                         : bc.target_heading_rad;
+    const double psi_des =
+        dist > 2000.0 ? std::atan2(bc.target_east_m - x(kEast), bc.target_north_m - x(kNorth)) : bc.target_heading_rad;
     const double phi = clampAbs(k_psi * wrapToPi(psi_des - x(kHeading)), b.bank_max_rad);
     double gamma_cap = s.gamma_limit ? b.gamma_max_rad : std::asin(std::min(1.0, b.climb_rate_max_mps / x(kSpeed)));
     gamma_cap = std::min(gamma_cap, std::asin(std::min(1.0, b.climb_rate_max_mps / std::max(x(kSpeed), 1.0))));
     const double remaining = climb_sign * (bc.target_altitude_m - x(kAltitude));
     const double gamma_ref = climb_sign * 0.7 * gamma_cap * std::min(1.0, std::max(0.0, remaining / 1000.0));
     const double mT = m.mass().at(m.atmosphere().at(x(kAltitude)).density_kgpm3).total_mass_kg;
-    const double normal = mT * x(kSpeed) * (gamma_ref - x(kGamma)) / tau_gamma + m.mass().netWeight() * std::cos(x(kGamma));
+    const double normal =
+        mT * x(kSpeed) * (gamma_ref - x(kGamma)) / tau_gamma + m.mass().netWeight() * std::cos(x(kGamma));
     const Control u(b.throttle_max, alphaForNormalForce(m, x, b.throttle_max, phi, normal, b.alpha_max_rad), phi);
     times.push_back(t);
     controls.push_back(u);
@@ -82,7 +83,8 @@ InitialGuess initialGuess(const AirshipDynamics& m, const Scenario& s, int nodes
   return {ControlSchedule(tn, un), flown};
 }
 
-PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt, NlpSolver* solver) {
+PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                      NlpSolver* solver) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult res;
   res.scenario = scenario;
@@ -188,7 +190,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
           res.energy = single.energy(pr.z);
           res.cost = scenario.xi * res.final_time_s + scenario.eta * res.energy;
           res.verification = std::move(v);
-          res.stages.push_back({res.nodes, "SINGLE_SHOOTING_POLISH", pr.iterations, pr.iterations, res.final_time_s, 0.0});
+          res.stages.push_back(
+              {res.nodes, "SINGLE_SHOOTING_POLISH", pr.iterations, pr.iterations, res.final_time_s, 0.0});
         }
       } catch (const std::exception&) {
         // The single-shooting replay diverged: keep the multiple-shooting result and its report.

@@ -25,7 +25,8 @@ void readAirship(const YamlMap& m, AirshipParameters& a) {
   a.mass_kg = m.positive("mass_kg");
   a.volume_m3 = m.positive("volume_m3");
   a.buoyancy_to_weight = m.positive("buoyancy_to_weight");
-  if (a.buoyancy_to_weight >= 1.0) m.fail("must be below 1 (a heavy airship; B/W >= 1 cannot descend)", "buoyancy_to_weight");
+  if (a.buoyancy_to_weight >= 1.0)
+    m.fail("must be below 1 (a heavy airship; B/W >= 1 cannot descend)", "buoyancy_to_weight");
   const auto added = m.numbers("added_mass_per_density_m3", 3);
   for (double v : added)
     if (v < 0.0) m.fail("entries must not be negative", "added_mass_per_density_m3");
@@ -115,7 +116,8 @@ PlannerConfig parseConfigNode(const YAML::Node& root, const std::string& source)
   const YamlMap wind = top.map("wind");
   wind.only({"default", "jet_stream", "profiles"});
   const YamlMap js = wind.map("jet_stream");
-  js.only({"mean_altitude_m", "std_altitude_m", "valid_min_m", "valid_max_m", "east_coefficients", "north_coefficients"});
+  js.only(
+      {"mean_altitude_m", "std_altitude_m", "valid_min_m", "valid_max_m", "east_coefficients", "north_coefficients"});
   auto& j = c.wind.jet_stream;
   j.mean_altitude_m = js.number("mean_altitude_m");
   j.std_altitude_m = js.positive("std_altitude_m");

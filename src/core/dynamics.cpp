@@ -17,7 +17,8 @@ using AD = Eigen::AutoDiffScalar<Derivative>;
 
 void requirePositive(double v, const char* name) {
   if (!std::isfinite(v) || !(v > 0.0))
-    throw std::invalid_argument(std::string(name) + " must be a positive finite number (got " + std::to_string(v) + ")");
+    throw std::invalid_argument(std::string(name) + " must be a positive finite number (got " + std::to_string(v) +
+                                ")");
 }
 void requireFraction(double v, const char* name) {
   if (!std::isfinite(v) || !(v > 0.0) || v > 1.0)
@@ -35,7 +36,8 @@ void validate(const ModelParameters& p) {
   requireFraction(p.airship.motor_efficiency, "airship.motor_efficiency");
   requirePositive(p.airship.gravity_mps2, "airship.gravity_mps2");
   for (double m : p.airship.added_mass_per_density_m3)
-    if (!std::isfinite(m) || m < 0.0) throw std::invalid_argument("airship.added_mass_per_density_m3 must be finite and >= 0");
+    if (!std::isfinite(m) || m < 0.0)
+      throw std::invalid_argument("airship.added_mass_per_density_m3 must be finite and >= 0");
   for (double c : p.aerodynamics.lift)
     if (!std::isfinite(c)) throw std::invalid_argument("aerodynamics.lift_coefficients must be finite");
   for (double c : p.aerodynamics.drag)
@@ -50,8 +52,12 @@ AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
     : AirshipDynamics(p, std::move(wind), nullptr) {}
 
 AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<const ThrustModel> thrust)
-    : parameters_(p), atmosphere_(p.atmosphere), aero_(p.aerodynamics, p.airship.volume_m3), mass_(p.airship),
-      thrust_(std::move(thrust)), wind_(wind ? std::move(wind) : std::make_shared<CalmWind>()) {
+    : parameters_(p),
+      atmosphere_(p.atmosphere),
+      aero_(p.aerodynamics, p.airship.volume_m3),
+      mass_(p.airship),
+      thrust_(std::move(thrust)),
+      wind_(wind ? std::move(wind) : std::make_shared<CalmWind>()) {
   validate(p);
   if (!thrust_)
     thrust_ = std::make_shared<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table);
@@ -65,13 +71,9 @@ State AirshipDynamics::rates(const State& x, const Control& u) const {
   const double h = x(kAltitude);
   const AtmosphereSample atm = atmosphere_.at(h);
   const WindSample w = wind_->at(h);
-  LocalEnvironment<double> env{atm.density_kgpm3,
-                               mass_.at(atm.density_kgpm3).total_mass_kg,
-                               w.north_mps,
-                               w.east_mps,
-                               w.dnorth_dh,
-                               w.deast_dh,
-                               thrust_->maxThrust(h, x(kGamma)).thrust_n};
+  LocalEnvironment<double> env{
+      atm.density_kgpm3, mass_.at(atm.density_kgpm3).total_mass_kg, w.north_mps, w.east_mps, w.dnorth_dh,
+      w.deast_dh,        thrust_->maxThrust(h, x(kGamma)).thrust_n};
   return equationsOfMotion<double>(x, u, env, mass_.netWeight(), aero_.referenceArea(), parameters_.aerodynamics.lift,
                                    parameters_.aerodynamics.drag);
 }
@@ -122,7 +124,7 @@ FlightQuantities AirshipDynamics::quantities(const State& x, const Control& u) c
   q.climb_rate_mps = V * std::sin(g);
   q.propulsive_power_w = q.thrust_n * V;
   LocalEnvironment<double> env{q.atmosphere.density_kgpm3, q.total_mass_kg, q.wind.north_mps, q.wind.east_mps,
-                               q.wind.dnorth_dh, q.wind.deast_dh, q.max_thrust_n};
+                               q.wind.dnorth_dh,           q.wind.deast_dh, q.max_thrust_n};
   const WindVariation<double> wv = windVariation<double>(V, g, psi, u(kBank), env);
   q.wind_variation_x = wv.wx;
   q.wind_variation_y = wv.wy;

@@ -10,8 +10,8 @@ namespace ascent_planner {
 StandardAtmosphere::StandardAtmosphere(const AtmosphereParameters& p) : p_(p) {
   const double g = p_.gravity_mps2, R = p_.gas_constant_j_per_kg_k;
   t11_ = p_.sea_level_temperature_k + p_.troposphere_lapse_k_per_m * p_.tropopause_altitude_m;
-  p11_ = p_.sea_level_pressure_pa *
-         std::pow(t11_ / p_.sea_level_temperature_k, -g / (R * p_.troposphere_lapse_k_per_m));
+  p11_ =
+      p_.sea_level_pressure_pa * std::pow(t11_ / p_.sea_level_temperature_k, -g / (R * p_.troposphere_lapse_k_per_m));
   t20_ = t11_;
   p20_ = p11_ * std::exp(-g * (p_.stratosphere_altitude_m - p_.tropopause_altitude_m) / (R * t11_));
 }
@@ -74,7 +74,9 @@ WindSample JetStreamWind::at(double h) const {
 
 TabulatedWind::TabulatedWind(std::string name, std::vector<double> altitude_m, std::vector<double> east_mps,
                              std::vector<double> north_mps)
-    : name_(std::move(name)), east_(altitude_m, std::move(east_mps)), north_(std::move(altitude_m), std::move(north_mps)) {}
+    : name_(std::move(name)),
+      east_(altitude_m, std::move(east_mps)),
+      north_(std::move(altitude_m), std::move(north_mps)) {}
 
 WindSample TabulatedWind::at(double h) const {
   const CurveSample e = east_.evaluate(h), n = north_.evaluate(h);

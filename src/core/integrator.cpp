@@ -55,7 +55,8 @@ State rk4Step(const AirshipDynamics& model, const State& x, const Control& ua, c
 ControlSchedule::ControlSchedule(std::vector<double> times_s, std::vector<Control> controls)
     : times_(std::move(times_s)), controls_(std::move(controls)) {
   if (times_.empty()) throw std::invalid_argument("control schedule: no rows");
-  if (times_.size() != controls_.size()) throw std::invalid_argument("control schedule: times and controls differ in size");
+  if (times_.size() != controls_.size())
+    throw std::invalid_argument("control schedule: times and controls differ in size");
   for (std::size_t i = 0; i < times_.size(); ++i) {
     if (!std::isfinite(times_[i]) || !controls_[i].allFinite())
       throw std::invalid_argument("control schedule: row " + std::to_string(i + 1) + " has a value that is not finite");

@@ -117,7 +117,11 @@ CurveSample MonotoneCubic::evaluate(double xq) const {
 
 BicubicHermite::BicubicHermite(std::vector<double> x, std::vector<double> y, std::vector<double> f,
                                std::vector<double> fx, std::vector<double> fy, std::vector<double> fxy)
-    : x_(std::move(x)), y_(std::move(y)), f_(std::move(f)), fx_(std::move(fx)), fy_(std::move(fy)),
+    : x_(std::move(x)),
+      y_(std::move(y)),
+      f_(std::move(f)),
+      fx_(std::move(fx)),
+      fy_(std::move(fy)),
       fxy_(std::move(fxy)) {
   checkGrid(x_, "BicubicHermite x");
   checkGrid(y_, "BicubicHermite y");

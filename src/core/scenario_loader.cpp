@@ -114,9 +114,11 @@ void validateScenario(const Scenario& s, const WindConfig& winds) {
   makeWind(winds, s.wind);  // throws for an unknown wind name
   const ConstraintBounds& b = s.bounds;
   const BoundaryConditions& bc = s.boundary;
-  if (!std::isfinite(bc.target_altitude_m) || bc.target_altitude_m < b.altitude_min_m || bc.target_altitude_m > b.altitude_max_m)
-    fail("target.altitude_m " + std::to_string(bc.target_altitude_m) + " is outside [" + std::to_string(b.altitude_min_m) +
-         ", " + std::to_string(b.altitude_max_m) + "] m (the ceiling is constraints.altitude_max_m)");
+  if (!std::isfinite(bc.target_altitude_m) || bc.target_altitude_m < b.altitude_min_m ||
+      bc.target_altitude_m > b.altitude_max_m)
+    fail("target.altitude_m " + std::to_string(bc.target_altitude_m) + " is outside [" +
+         std::to_string(b.altitude_min_m) + ", " + std::to_string(b.altitude_max_m) +
+         "] m (the ceiling is constraints.altitude_max_m)");
   if (!std::isfinite(bc.target_north_m) || bc.target_north_m < b.north_min_m || bc.target_north_m > b.north_max_m)
     fail("target.north_m is outside the airspace");
   if (!std::isfinite(bc.target_east_m) || bc.target_east_m < b.east_min_m || bc.target_east_m > b.east_max_m)
@@ -126,12 +128,16 @@ void validateScenario(const Scenario& s, const WindConfig& winds) {
     fail("target.gamma_deg is outside the flight-path-angle limit");
   const State& x = bc.initial;
   if (!x.allFinite()) fail("initial_state has a value that is not finite");
-  if (x(kSpeed) <= b.speed_min_mps || x(kSpeed) > b.speed_max_mps) fail("initial_state.speed_mps is outside (speed_min, speed_max]");
-  if (x(kAltitude) < b.altitude_min_m || x(kAltitude) > b.altitude_max_m) fail("initial_state.altitude_m is outside the altitude bounds");
+  if (x(kSpeed) <= b.speed_min_mps || x(kSpeed) > b.speed_max_mps)
+    fail("initial_state.speed_mps is outside (speed_min, speed_max]");
+  if (x(kAltitude) < b.altitude_min_m || x(kAltitude) > b.altitude_max_m)
+    fail("initial_state.altitude_m is outside the altitude bounds");
   if (x(kNorth) < b.north_min_m || x(kNorth) > b.north_max_m) fail("initial_state.north_m is outside the airspace");
   if (x(kEast) < b.east_min_m || x(kEast) > b.east_max_m) fail("initial_state.east_m is outside the airspace");
-  if (std::abs(x(kSpeed) * std::sin(x(kGamma))) > b.climb_rate_max_mps) fail("initial_state climb rate exceeds climb_rate_max_mps");
-  if (s.gamma_limit && std::abs(x(kGamma)) > b.gamma_max_rad + 1e-12) fail("initial_state.gamma_deg is outside the flight-path-angle limit");
+  if (std::abs(x(kSpeed) * std::sin(x(kGamma))) > b.climb_rate_max_mps)
+    fail("initial_state climb rate exceeds climb_rate_max_mps");
+  if (s.gamma_limit && std::abs(x(kGamma)) > b.gamma_max_rad + 1e-12)
+    fail("initial_state.gamma_deg is outside the flight-path-angle limit");
 }
 
 }  // namespace ascent_planner

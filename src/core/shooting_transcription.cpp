@@ -46,7 +46,8 @@ Eigen::VectorXd ShootingTranscription::upperBounds() const {
   for (int i = 0; i < nodes_; ++i) ub.segment<3>(3 * i) << b.throttle_max, 1.0, 1.0;
   ub(3 * nodes_) = opt_.max_final_time_s / opt_.time_scale_s;
   State hi;
-  hi << 2.0 * b.speed_max_mps, deg2rad(80.0), 20 * kPi, b.north_max_m + 1e4, b.east_max_m + 1e4, b.altitude_max_m + 1000.0;
+  hi << 2.0 * b.speed_max_mps, deg2rad(80.0), 20 * kPi, b.north_max_m + 1e4, b.east_max_m + 1e4,
+      b.altitude_max_m + 1000.0;
   for (int s = 1; s < segments(); ++s) ub.segment<kStateDim>(stateColumn(s)) = hi.cwiseQuotient(state_scale_);
   return ub;
 }
@@ -56,7 +57,8 @@ State ShootingTranscription::segmentStart(const Eigen::VectorXd& z, int s) const
   return z.segment<kStateDim>(stateColumn(s)).cwiseProduct(state_scale_);
 }
 
-Eigen::VectorXd ShootingTranscription::encode(const std::vector<Control>& u, double tf, const Trajectory* states) const {
+Eigen::VectorXd ShootingTranscription::encode(const std::vector<Control>& u, double tf,
+                                              const Trajectory* states) const {
   if (static_cast<int>(u.size()) != nodes_) throw std::invalid_argument("encode: wrong number of node controls");
   Eigen::VectorXd z(numVariables());
   const Control cs = controlScale();
@@ -65,7 +67,8 @@ Eigen::VectorXd ShootingTranscription::encode(const std::vector<Control>& u, dou
   if (segments() == 1) return z;
   Trajectory replay;
   if (!states) {  // no state guess: single-shooting replay of the controls
-    for (int s = 1; s < segments(); ++s) z.segment<kStateDim>(stateColumn(s)) = scenario_.boundary.initial.cwiseQuotient(state_scale_);
+    for (int s = 1; s < segments(); ++s)
+      z.segment<kStateDim>(stateColumn(s)) = scenario_.boundary.initial.cwiseQuotient(state_scale_);
     Eigen::VectorXd zs = z;
     ShootingTranscription single(model_, scenario_, [&] {
       TranscriptionOptions o = opt_;
@@ -81,7 +84,8 @@ Eigen::VectorXd ShootingTranscription::encode(const std::vector<Control>& u, dou
     // that ends early holds its last state).
     const double t = t_end * segment_start_[s] / intervals();
     const auto it = std::upper_bound(states->time_s.begin(), states->time_s.end(), t);
-    const std::size_t k = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - states->time_s.begin(), 1), states->size() - 1);
+    const std::size_t k =
+        std::min<std::size_t>(std::max<std::ptrdiff_t>(it - states->time_s.begin(), 1), states->size() - 1);
     const double t0 = states->time_s[k - 1], t1 = states->time_s[k], w = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
     const State x = (1 - w) * states->states[k - 1] + w * states->states[k];
     z.segment<kStateDim>(stateColumn(s)) = x.cwiseQuotient(state_scale_);
@@ -196,7 +200,8 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
         if (grad) {
           Sx.middleCols(c0, cw) = (J.dx * Sx.middleCols(c0, cw)).eval();
           Sx.col(tcol) = (J.dx * Sx.col(tcol) + J.ddt * (tref / (N * M))).eval();
-          if (s > 0) Sx.middleCols<kStateDim>(stateColumn(s)) = (J.dx * Sx.middleCols<kStateDim>(stateColumn(s))).eval();
+          if (s > 0)
+            Sx.middleCols<kStateDim>(stateColumn(s)) = (J.dx * Sx.middleCols<kStateDim>(stateColumn(s))).eval();
           Sx.middleCols<3>(3 * i) += ((1 - sa) * J.du_start + (1 - sm) * J.du_mid + (1 - sb) * J.du_end) * D;
           Sx.middleCols<3>(3 * (i + 1)) += (sa * J.du_start + sm * J.du_mid + sb * J.du_end) * D;
         }
@@ -210,8 +215,10 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
             if (grad) {
               out.inequality_jacobian.row(row) = g.dx * Sx / scale;
               if (g.du.squaredNorm() > 0.0) {
-                out.inequality_jacobian.row(row).segment<3>(3 * i) += (1 - sb) * g.du.cwiseProduct(cs.transpose()) / scale;
-                out.inequality_jacobian.row(row).segment<3>(3 * (i + 1)) += sb * g.du.cwiseProduct(cs.transpose()) / scale;
+                out.inequality_jacobian.row(row).segment<3>(3 * i) +=
+                    (1 - sb) * g.du.cwiseProduct(cs.transpose()) / scale;
+                out.inequality_jacobian.row(row).segment<3>(3 * (i + 1)) +=
+                    sb * g.du.cwiseProduct(cs.transpose()) / scale;
               }
             }
           }
@@ -231,9 +238,9 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
 
   // Terminal conditions (Eq. 25) on the last segment's end.
   const BoundaryConditions& bc = scenario_.boundary;
-  out.equalities.segment<5>(n_defects) << x(kGamma) - bc.target_gamma_rad, wrapToPi(x(kHeading) - bc.target_heading_rad),
-      (x(kNorth) - bc.target_north_m) / kLengthScale, (x(kEast) - bc.target_east_m) / kLengthScale,
-      (x(kAltitude) - bc.target_altitude_m) / kLengthScale;
+  out.equalities.segment<5>(n_defects) << x(kGamma) - bc.target_gamma_rad,
+      wrapToPi(x(kHeading) - bc.target_heading_rad), (x(kNorth) - bc.target_north_m) / kLengthScale,
+      (x(kEast) - bc.target_east_m) / kLengthScale, (x(kAltitude) - bc.target_altitude_m) / kLengthScale;
   if (grad) {
     out.equality_jacobian.row(n_defects + 0) = Sx.row(kGamma);
     out.equality_jacobian.row(n_defects + 1) = Sx.row(kHeading);

@@ -94,34 +94,57 @@ void constraintTrampoline(unsigned m, double* result, unsigned n, const double* 
 
 std::string statusName(nlopt_result r) {
   switch (r) {
-    case NLOPT_SUCCESS: return "SUCCESS";
-    case NLOPT_STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case NLOPT_FTOL_REACHED: return "FTOL_REACHED";
-    case NLOPT_XTOL_REACHED: return "XTOL_REACHED";
-    case NLOPT_MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case NLOPT_MAXTIME_REACHED: return "MAXTIME_REACHED";
-    case NLOPT_FAILURE: return "FAILURE";
-    case NLOPT_INVALID_ARGS: return "INVALID_ARGS";
-    case NLOPT_OUT_OF_MEMORY: return "OUT_OF_MEMORY";
-    case NLOPT_ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
-    case NLOPT_FORCED_STOP: return "FORCED_STOP";
-    default: return "UNKNOWN(" + std::to_string(static_cast<int>(r)) + ")";
+    case NLOPT_SUCCESS:
+      return "SUCCESS";
+    case NLOPT_STOPVAL_REACHED:
+      return "STOPVAL_REACHED";
+    case NLOPT_FTOL_REACHED:
+      return "FTOL_REACHED";
+    case NLOPT_XTOL_REACHED:
+      return "XTOL_REACHED";
+    case NLOPT_MAXEVAL_REACHED:
+      return "MAXEVAL_REACHED";
+    case NLOPT_MAXTIME_REACHED:
+      return "MAXTIME_REACHED";
+    case NLOPT_FAILURE:
+      return "FAILURE";
+    case NLOPT_INVALID_ARGS:
+      return "INVALID_ARGS";
+    case NLOPT_OUT_OF_MEMORY:
+      return "OUT_OF_MEMORY";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "ROUNDOFF_LIMITED";
+    case NLOPT_FORCED_STOP:
+      return "FORCED_STOP";
+    default:
+      return "UNKNOWN(" + std::to_string(static_cast<int>(r)) + ")";
   }
 }
 
 std::string statusMessage(nlopt_result r) {
   switch (r) {
-    case NLOPT_FTOL_REACHED: return "feasible and the cost changed by less than ftol";
-    case NLOPT_XTOL_REACHED: return "feasible and the step was smaller than xtol";
-    case NLOPT_SUCCESS: return "converged";
-    case NLOPT_MAXEVAL_REACHED: return "evaluation limit reached before convergence";
-    case NLOPT_MAXTIME_REACHED: return "solve-time limit reached before convergence";
-    case NLOPT_ROUNDOFF_LIMITED: return "line search failed (round-off or an inconsistent linearization)";
-    case NLOPT_FAILURE: return "SLSQP failed (e.g. incompatible linearized constraints)";
-    case NLOPT_FORCED_STOP: return "stopped by request";
-    case NLOPT_INVALID_ARGS: return "invalid arguments";
-    case NLOPT_OUT_OF_MEMORY: return "out of memory";
-    default: return "";
+    case NLOPT_FTOL_REACHED:
+      return "feasible and the cost changed by less than ftol";
+    case NLOPT_XTOL_REACHED:
+      return "feasible and the step was smaller than xtol";
+    case NLOPT_SUCCESS:
+      return "converged";
+    case NLOPT_MAXEVAL_REACHED:
+      return "evaluation limit reached before convergence";
+    case NLOPT_MAXTIME_REACHED:
+      return "solve-time limit reached before convergence";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "line search failed (round-off or an inconsistent linearization)";
+    case NLOPT_FAILURE:
+      return "SLSQP failed (e.g. incompatible linearized constraints)";
+    case NLOPT_FORCED_STOP:
+      return "stopped by request";
+    case NLOPT_INVALID_ARGS:
+      return "invalid arguments";
+    case NLOPT_OUT_OF_MEMORY:
+      return "out of memory";
+    default:
+      return "";
   }
 }
 

@@ -85,7 +85,8 @@ ControlSchedule readControlScheduleCsv(const std::string& path) {
         used = 0;
       }
       if (used == 0 || used != s.size() || !std::isfinite(v[i]))
-        throw InputFileError(path + ":" + std::to_string(line_no) + ": column '" + names[i] + "' is not a number: '" + s + "'");
+        throw InputFileError(path + ":" + std::to_string(line_no) + ": column '" + names[i] + "' is not a number: '" +
+                             s + "'");
     }
     if (!times.empty() && !(v[0] > times.back()))
       throw InputFileError(path + ":" + std::to_string(line_no) + ": time_s must strictly increase");

@@ -18,13 +18,15 @@ std::string VerificationReport::summary() const {
   os << "verification failed:";
   if (!terminal_ok)
     os << " terminal errors " << terminal_position_error_m << " m horizontal, " << terminal_altitude_error_m
-       << " m altitude, " << terminal_gamma_error_deg << " deg gamma, " << terminal_heading_error_deg << " deg heading;";
-  if (!path_ok) os << " constraint " << worst_constraint << " violated by " << max_violation << " at t = " << worst_time_s << " s";
+       << " m altitude, " << terminal_gamma_error_deg << " deg gamma, " << terminal_heading_error_deg
+       << " deg heading;";
+  if (!path_ok)
+    os << " constraint " << worst_constraint << " violated by " << max_violation << " at t = " << worst_time_s << " s";
   return os.str();
 }
 
-VerificationReport verifyPlan(const AirshipDynamics& model, const Scenario& s, const ControlSchedule& schedule, int steps,
-                              const VerificationTolerances& tol) {
+VerificationReport verifyPlan(const AirshipDynamics& model, const Scenario& s, const ControlSchedule& schedule,
+                              int steps, const VerificationTolerances& tol) {
   VerificationReport r;
   r.trajectory = simulate(model, s.boundary.initial, schedule, steps);
   const ConstraintBounds& b = s.bounds;

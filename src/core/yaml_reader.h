@@ -23,7 +23,8 @@ class YamlMap {
   }
 
   [[noreturn]] void fail(const std::string& what, const std::string& key = "") const {
-    throw ConfigError(source_ + ": " + (key.empty() ? path_ : qualified(key)) + (path_.empty() && key.empty() ? "" : ": ") + what);
+    throw ConfigError(source_ + ": " + (key.empty() ? path_ : qualified(key)) +
+                      (path_.empty() && key.empty() ? "" : ": ") + what);
   }
   std::string qualified(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 

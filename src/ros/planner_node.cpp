@@ -56,8 +56,8 @@ Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
   }
   if (!req.wind.empty()) s.wind = req.wind;
   if (req.use_initial_state) {
-    s.boundary.initial << req.initial_speed, req.initial_gamma, req.initial_heading, req.initial_north, req.initial_east,
-        req.initial_altitude;
+    s.boundary.initial << req.initial_speed, req.initial_gamma, req.initial_heading, req.initial_north,
+        req.initial_east, req.initial_altitude;
   }
   if (req.use_target) {
     s.boundary.target_altitude_m = req.target_altitude;
@@ -94,9 +94,11 @@ bool PlannerNode::plan(PlanAscent::Request& req, PlanAscent::Response& res) {
     po.min_total_steps = req.steps != 0 ? req.steps : default_steps_;
     po.max_time_s = req.max_solve_time != 0.0 ? req.max_solve_time : default_max_time_s_;
     if (po.nodes < 3 || po.nodes > 401)
-      throw std::invalid_argument("nodes must be in [3, 401] or -1 for the node's default (got " + std::to_string(po.nodes) + ")");
+      throw std::invalid_argument("nodes must be in [3, 401] or -1 for the node's default (got " +
+                                  std::to_string(po.nodes) + ")");
     if (po.min_total_steps < po.nodes - 1 || po.min_total_steps > 100000)
-      throw std::invalid_argument("steps must be in [nodes - 1, 100000] (got " + std::to_string(po.min_total_steps) + ")");
+      throw std::invalid_argument("steps must be in [nodes - 1, 100000] (got " + std::to_string(po.min_total_steps) +
+                                  ")");
     if (!std::isfinite(po.max_time_s) || po.max_time_s <= 0.0 || po.max_time_s > 3600.0)
       throw std::invalid_argument("max_solve_time must be in (0, 3600] s");
   } catch (const std::exception& e) {
@@ -113,18 +115,23 @@ bool PlannerNode::plan(PlanAscent::Request& req, PlanAscent::Response& res) {
                                                              << i.max_violation << " elapsed " << i.elapsed_s << " s");
     return ros::ok();
   };
-  ROS_INFO_STREAM("plan_ascent: solving '" << scenario.name << "' (wind " << scenario.wind << ", " << po.nodes << " nodes)");
+  ROS_INFO_STREAM("plan_ascent: solving '" << scenario.name << "' (wind " << scenario.wind << ", " << po.nodes
+                                           << " nodes)");
   auto result = std::make_shared<PlanResult>(planAscent(*model, scenario, po));
 
   res.success = result->success;
   res.status_text = result->status;
   res.message = result->message;
-  if (result->success) res.status = PlanAscent::Response::STATUS_SUCCESS;
-  else if (result->status == "INVALID_REQUEST") res.status = PlanAscent::Response::STATUS_INVALID_REQUEST;
-  else if (result->status == "MAXTIME_REACHED") res.status = PlanAscent::Response::STATUS_TIMEOUT;
+  if (result->success)
+    res.status = PlanAscent::Response::STATUS_SUCCESS;
+  else if (result->status == "INVALID_REQUEST")
+    res.status = PlanAscent::Response::STATUS_INVALID_REQUEST;
+  else if (result->status == "MAXTIME_REACHED")
+    res.status = PlanAscent::Response::STATUS_TIMEOUT;
   else if (result->status == "FTOL_REACHED" || result->status == "XTOL_REACHED" || result->status == "SUCCESS")
     res.status = PlanAscent::Response::STATUS_VERIFICATION_FAILED;
-  else res.status = PlanAscent::Response::STATUS_NOT_CONVERGED;
+  else
+    res.status = PlanAscent::Response::STATUS_NOT_CONVERGED;
   res.path = ros_conversions::toPath(result->trajectory, frame_id_, now);
   res.controls = ros_conversions::toPlanControls(*model, *result);
   res.trajectory = ros_conversions::toTrajectory(*model, *result, frame_id_, now);

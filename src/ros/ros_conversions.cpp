@@ -18,7 +18,8 @@ geometry_msgs::Quaternion toEnuOrientation(const State& x) {
   // ZYX Euler (yaw, pitch, roll) with ENU yaw = pi/2 - psi and pitch = gamma nose up. In a
   // right-handed ENU body frame (x forward, y left, z up) nose-up is a negative rotation about y.
   const double yaw = kPi / 2.0 - x(kHeading), pitch = -x(kGamma);
-  const double cy = std::cos(0.5 * yaw), sy = std::sin(0.5 * yaw), cp = std::cos(0.5 * pitch), sp = std::sin(0.5 * pitch);
+  const double cy = std::cos(0.5 * yaw), sy = std::sin(0.5 * yaw), cp = std::cos(0.5 * pitch),
+               sp = std::sin(0.5 * pitch);
   geometry_msgs::Quaternion q;
   q.w = cy * cp;
   q.x = -sy * sp;
@@ -174,7 +175,8 @@ ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan,
   if (tr.empty()) return r;
   t = std::max(0.0, std::min(t, tr.time_s.back()));
   const auto it = std::upper_bound(tr.time_s.begin(), tr.time_s.end(), t);
-  const std::size_t k1 = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.time_s.begin(), 1), tr.size() - 1), k0 = k1 - 1;
+  const std::size_t k1 = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.time_s.begin(), 1), tr.size() - 1),
+                    k0 = k1 - 1;
   const double w = tr.time_s[k1] > tr.time_s[k0] ? (t - tr.time_s[k0]) / (tr.time_s[k1] - tr.time_s[k0]) : 0.0;
   const State x = (1 - w) * tr.states[k0] + w * tr.states[k1];
   const Control u = plan.schedule.at(t);

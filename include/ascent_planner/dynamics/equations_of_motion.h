@@ -13,13 +13,13 @@ namespace ascent_planner {
 /// Environment and vehicle quantities that depend on the state only through h and gamma.
 template <typename S>
 struct LocalEnvironment {
-  S density;       ///< rho(h), kg/m^3
-  S total_mass;    ///< m_T(h) of Eq. 5, kg
-  S wind_north;    ///< w_N(h), m/s
-  S wind_east;     ///< w_E(h), m/s
-  S dwind_north;   ///< dw_N/dh, 1/s
-  S dwind_east;    ///< dw_E/dh, 1/s
-  S max_thrust;    ///< T_max(h, gamma), N
+  S density;      ///< rho(h), kg/m^3
+  S total_mass;   ///< m_T(h) of Eq. 5, kg
+  S wind_north;   ///< w_N(h), m/s
+  S wind_east;    ///< w_E(h), m/s
+  S dwind_north;  ///< dw_N/dh, 1/s
+  S dwind_east;   ///< dw_E/dh, 1/s
+  S max_thrust;   ///< T_max(h, gamma), N
 };
 
 /// Wind variation terms of Eq. 7 in wind axes: dW_I/dt|_w = C_h^w [wdot_N, wdot_E, 0]^T.
@@ -38,8 +38,7 @@ WindVariation<S> windVariation(const S& speed, const S& gamma, const S& psi, con
   const S hdot = speed * sin(gamma);
   const S wn = env.dwind_north * hdot, we = env.dwind_east * hdot;
   const S cg = cos(gamma), sg = sin(gamma), cp = cos(psi), sp = sin(psi), cf = cos(phi), sf = sin(phi);
-  return {wn * cg * cp + we * cg * sp,
-          wn * (sf * sg * cp - cf * sp) + we * (sf * sg * sp + cf * cp),
+  return {wn * cg * cp + we * cg * sp, wn * (sf * sg * cp - cf * sp) + we * (sf * sg * sp + cf * cp),
           wn * (cf * sg * cp + sf * sp) + we * (cf * sg * sp - sf * cp)};
 }
 

@@ -14,11 +14,11 @@ namespace ascent_planner {
 /// Derivatives of one RK4 step x+ = Phi(x, u_a, u_m, u_b, dt), u_a, u_m, u_b being the controls at
 /// the start, middle and end of the step.
 struct Rk4StepJacobian {
-  StateMatrix dx;           ///< dPhi/dx
-  ControlMatrix du_start;   ///< dPhi/du_a
-  ControlMatrix du_mid;     ///< dPhi/du_m
-  ControlMatrix du_end;     ///< dPhi/du_b
-  State ddt;                ///< dPhi/d(dt)
+  StateMatrix dx;          ///< dPhi/dx
+  ControlMatrix du_start;  ///< dPhi/du_a
+  ControlMatrix du_mid;    ///< dPhi/du_m
+  ControlMatrix du_end;    ///< dPhi/du_b
+  State ddt;               ///< dPhi/d(dt)
 };
 
 /// One RK4 step: k1 = f(x, u_a), k2 = f(x + dt/2 k1, u_m), k3 = f(x + dt/2 k2, u_m),

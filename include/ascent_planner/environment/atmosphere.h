@@ -6,10 +6,10 @@ namespace ascent_planner {
 
 /// Constants of the standard atmosphere. Defaults are the ISA sea-level values.
 struct AtmosphereParameters {
-  double sea_level_temperature_k = 288.15;   ///< ISA T0
-  double sea_level_pressure_pa = 101325.0;   ///< ISA p0
-  double gas_constant_j_per_kg_k = 287.05;   ///< specific gas constant of dry air (MODEL-NOTES)
-  double gravity_mps2 = 9.80665;             ///< standard gravity
+  double sea_level_temperature_k = 288.15;     ///< ISA T0
+  double sea_level_pressure_pa = 101325.0;     ///< ISA p0
+  double gas_constant_j_per_kg_k = 287.05;     ///< specific gas constant of dry air (MODEL-NOTES)
+  double gravity_mps2 = 9.80665;               ///< standard gravity
   double troposphere_lapse_k_per_m = -0.0065;  ///< 0..11 km gradient layer
   double tropopause_altitude_m = 11000.0;      ///< start of the isothermal layer
   double stratosphere_altitude_m = 20000.0;    ///< start of the +1 K/km layer

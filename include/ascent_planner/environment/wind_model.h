@@ -12,10 +12,10 @@ namespace ascent_planner {
 struct WindSample {
   double east_mps = 0.0;
   double north_mps = 0.0;
-  double deast_dh = 0.0;    ///< 1/s
-  double dnorth_dh = 0.0;   ///< 1/s
-  double d2east_dh2 = 0.0;  ///< 1/(m s)
-  double d2north_dh2 = 0.0; ///< 1/(m s)
+  double deast_dh = 0.0;     ///< 1/s
+  double dnorth_dh = 0.0;    ///< 1/s
+  double d2east_dh2 = 0.0;   ///< 1/(m s)
+  double d2north_dh2 = 0.0;  ///< 1/(m s)
 };
 
 /// A horizontal wind field W_I(h). Because it depends on altitude only, dW/dt = (dW/dh) hdot

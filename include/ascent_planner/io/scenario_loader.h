@@ -19,7 +19,8 @@ struct ScenarioSet {
 
 /// @throws ConfigError naming the file and key.
 ScenarioSet loadScenarios(const std::string& path, const PlannerConfig& base);
-ScenarioSet parseScenarios(const std::string& yaml_text, const PlannerConfig& base, const std::string& source = "<string>");
+ScenarioSet parseScenarios(const std::string& yaml_text, const PlannerConfig& base,
+                           const std::string& source = "<string>");
 
 /// Checks a scenario before planning: weights finite and >= 0 (not both 0), target inside the
 /// bounds, initial state inside the bounds, wind known. @throws std::invalid_argument naming the field.

@@ -22,8 +22,8 @@ class BicubicHermite {
   BicubicHermite() = default;
   /// Arrays are row-major with index i * ny + j for (x_i, y_j).
   /// @throws std::invalid_argument on inconsistent sizes or a non-increasing grid.
-  BicubicHermite(std::vector<double> x, std::vector<double> y, std::vector<double> f,
-                 std::vector<double> fx, std::vector<double> fy, std::vector<double> fxy);
+  BicubicHermite(std::vector<double> x, std::vector<double> y, std::vector<double> f, std::vector<double> fx,
+                 std::vector<double> fy, std::vector<double> fxy);
 
   SurfaceSample evaluate(double x, double y) const;
   bool empty() const { return x_.empty(); }

@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include <ros/time.h>
 #include <nav_msgs/Path.h>
+#include <ros/time.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "ascent_planner/PlanControls.h"

@@ -30,8 +30,8 @@ struct PlanOptions {
   /// Empty by default: measured, an 11-node first stage led case 1 into a 4.59 h local minimum
   /// and case 2 off its path (docs/RESULTS.md).
   std::vector<int> continuation_nodes;
-  double max_time_s = 60.0;    ///< wall-clock limit of the whole plan
-  SolverOptions solver;        ///< tolerances (documented in nlp_solver.h)
+  double max_time_s = 60.0;  ///< wall-clock limit of the whole plan
+  SolverOptions solver;      ///< tolerances (documented in nlp_solver.h)
   VerificationTolerances tolerances;
   /// Optional warm start (e.g. the previous plan when replanning): node times from 0 and controls.
   std::optional<ControlSchedule> warm_start;
@@ -50,19 +50,19 @@ struct StageReport {
 };
 
 struct PlanResult {
-  bool success = false;        ///< converged AND verified
-  std::string status;          ///< solver status of the last stage, or a planner error
-  std::string message;         ///< why, in words
+  bool success = false;  ///< converged AND verified
+  std::string status;    ///< solver status of the last stage, or a planner error
+  std::string message;   ///< why, in words
   Scenario scenario;
-  ControlSchedule schedule;    ///< node controls (physical units) at node times
-  Trajectory trajectory;       ///< every RK4 step, re-integrated by the verifier
+  ControlSchedule schedule;  ///< node controls (physical units) at node times
+  Trajectory trajectory;     ///< every RK4 step, re-integrated by the verifier
   VerificationReport verification;
   double final_time_s = 0.0;
-  double energy = 0.0;         ///< int 1/2 |u|^2 dt, s (throttle, radians)
-  double cost = 0.0;           ///< xi t_f + eta energy, s
+  double energy = 0.0;  ///< int 1/2 |u|^2 dt, s (throttle, radians)
+  double cost = 0.0;    ///< xi t_f + eta energy, s
   int nodes = 0;
   int steps = 0;
-  int iterations = 0;          ///< summed over stages
+  int iterations = 0;  ///< summed over stages
   int evaluations = 0;
   int gradient_evaluations = 0;
   double solve_time_s = 0.0;

@@ -10,10 +10,10 @@ namespace ascent_planner {
 /// Values, and (when asked) first derivatives, at one point z.
 struct NlpEvaluation {
   double objective = 0.0;
-  Eigen::VectorXd gradient;          ///< df/dz
-  Eigen::VectorXd equalities;        ///< c_E(z)
-  Eigen::MatrixXd equality_jacobian; ///< dc_E/dz, rows = constraints
-  Eigen::VectorXd inequalities;      ///< c_I(z) (<= 0 is feasible)
+  Eigen::VectorXd gradient;           ///< df/dz
+  Eigen::VectorXd equalities;         ///< c_E(z)
+  Eigen::MatrixXd equality_jacobian;  ///< dc_E/dz, rows = constraints
+  Eigen::VectorXd inequalities;       ///< c_I(z) (<= 0 is feasible)
   Eigen::MatrixXd inequality_jacobian;
   bool has_gradients = false;
 };

@@ -40,14 +40,14 @@ struct SolverOptions {
 };
 
 struct SolverResult {
-  Eigen::VectorXd z;          ///< best point found
+  Eigen::VectorXd z;  ///< best point found
   double objective = 0.0;
   bool solver_converged = false;  ///< the solver itself reports convergence (not yet verified)
-  int code = 0;               ///< the library's numeric status
-  std::string status;         ///< e.g. "XTOL_REACHED", "MAXTIME_REACHED"
-  std::string message;        ///< human-readable explanation
-  int iterations = 0;         ///< evaluations with gradients (SLSQP major iterations)
-  int evaluations = 0;        ///< all objective evaluations (incl. line search)
+  int code = 0;                   ///< the library's numeric status
+  std::string status;             ///< e.g. "XTOL_REACHED", "MAXTIME_REACHED"
+  std::string message;            ///< human-readable explanation
+  int iterations = 0;             ///< evaluations with gradients (SLSQP major iterations)
+  int evaluations = 0;            ///< all objective evaluations (incl. line search)
   double solve_time_s = 0.0;
 };
 

@@ -20,7 +20,7 @@ struct VerificationTolerances {
 };
 
 struct VerificationReport {
-  Trajectory trajectory;  ///< the re-integrated trajectory
+  Trajectory trajectory;                   ///< the re-integrated trajectory
   double terminal_position_error_m = 0.0;  ///< horizontal distance to the target
   double terminal_altitude_error_m = 0.0;
   double terminal_gamma_error_deg = 0.0;

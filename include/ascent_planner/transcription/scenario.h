@@ -12,8 +12,8 @@ namespace ascent_planner {
 struct Scenario {
   std::string name;
   std::string description;
-  double xi = 1.0;   ///< weight of t_f in Eq. 23
-  double eta = 0.0;  ///< weight of the control energy integral in Eq. 23
+  double xi = 1.0;                  ///< weight of t_f in Eq. 23
+  double eta = 0.0;                 ///< weight of the control energy integral in Eq. 23
   std::string wind = "jet_stream";  ///< none | jet_stream | profile:<name>
   /// |gamma| <= gamma_max along the path: the thrust model's domain (MODEL-NOTES, on in cases 1-4).
   bool gamma_limit = true;

@@ -16,8 +16,8 @@
 namespace ascent_planner {
 
 struct TranscriptionOptions {
-  int nodes = 41;             ///< control nodes (nodes - 1 intervals); controls linear between nodes
-  int min_total_steps = 1000; ///< at least this many RK4 steps in all (steps per interval rounded up)
+  int nodes = 41;              ///< control nodes (nodes - 1 intervals); controls linear between nodes
+  int min_total_steps = 1000;  ///< at least this many RK4 steps in all (steps per interval rounded up)
   /// Shooting segments (each spans whole control intervals). 1 is the paper's single shooting;
   /// more segments cut the growth of sensitivities along a lightly damped 5-hour climb (see
   /// docs/RESULTS.md for the measurement behind the default).

@@ -9,7 +9,7 @@ namespace ascent_planner {
 /// Coefficients of C_L(alpha) and C_D(alpha) in ascending powers of alpha (radians, MODEL-NOTES).
 struct AerodynamicParameters {
   std::array<double, 5> lift = {0.0118, 0.9211, -0.3248, 1.2231, 0.5903};  ///< Eq. 10
-  std::array<double, 5> drag = {0.040, 0.0334, 1.2248, 0.0662, 0.340};      ///< Eq. 10
+  std::array<double, 5> drag = {0.040, 0.0334, 1.2248, 0.0662, 0.340};     ///< Eq. 10
 };
 
 /// A coefficient and its slope with respect to alpha.
