@@ -48,7 +48,8 @@ add_library(ascent_planner_core
   src/core/trajectory_verifier.cpp
   src/core/ascent_planner.cpp
   src/core/scenario_loader.cpp
-  src/core/feasibility_polish.cpp)
+  src/core/feasibility_polish.cpp
+  src/core/optimality_check.cpp)
 target_include_directories(ascent_planner_core PUBLIC include)
 target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp NLopt::nlopt)
 target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)

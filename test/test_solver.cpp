@@ -161,6 +161,25 @@ TEST(Planner, Case1ConvergesVerifiedAndRobustToFinerIntegration) {
   EXPECT_EQ(again.final_time_s, r.final_time_s);
 }
 
+// Case 2 (the jet stream) from a cold start: converged and verified to the paper's tolerances.
+TEST(Planner, Case2ConvergesAndVerifies) {
+  const Scenario& sc = scenarios().get("case2");
+  const AirshipDynamics m = modelFor(sc);
+  const PlanResult r = planAscent(m, sc, PlanOptions());
+  ASSERT_TRUE(r.success) << r.message;
+  const VerificationReport& v = r.verification;
+  EXPECT_LE(v.terminal_position_error_m, 0.1);
+  EXPECT_LE(v.terminal_altitude_error_m, 0.1);
+  EXPECT_LE(v.terminal_gamma_error_deg, 0.1);
+  EXPECT_LE(v.terminal_heading_error_deg, 0.1);
+  EXPECT_LE(v.max_violation, 1e-6) << v.worst_constraint;
+  EXPECT_LE(v.max_east_m, 185000.0);
+  // Sec. V: the jet stream carries the airship far east before it can turn back.
+  EXPECT_GT(v.max_east_m, 50000.0);
+  // The jet stream costs time: slower than case 1's 4.41 h.
+  EXPECT_GT(r.final_time_s / 3600.0, 4.6);
+}
+
 // Whatever the scenario, success is only ever reported for a verified trajectory.
 class PaperCases : public ::testing::TestWithParam<std::string> {};
 TEST_P(PaperCases, SuccessImpliesVerifiedTrajectory) {

@@ -46,6 +46,8 @@ nlohmann::json planJson(const PlanResult& r) {
           {"max_speed_mps", v.max_speed_mps},
           {"max_abs_gamma_deg", v.max_abs_gamma_deg},
           {"max_power_w", v.max_power_w},
+          {"kkt_residual", r.kkt_residual},
+          {"first_order_optimal", r.first_order_optimal},
           {"nodes", r.nodes},
           {"steps", r.steps},
           {"iterations", r.iterations},

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ascent_planner/solver/feasibility_polish.h"
+#include "ascent_planner/solver/optimality_check.h"
 #include "ascent_planner/solver/slsqp_solver.h"
 
 namespace ascent_planner {
@@ -99,8 +100,59 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     if (opt.warm_start) grid = {opt.nodes};  // a warm start is already close: solve on the final grid
 
     InitialGuess first;
-    if (!opt.warm_start) first = initialGuess(model, scenario, grid.front());
-    ControlSchedule guess = opt.warm_start ? *opt.warm_start : first.controls;
+    std::optional<ControlSchedule> warm = opt.warm_start;
+    if (!warm && scenario.eta > 0.0 && scenario.xi > 0.0 && opt.cost_continuation) {
+      // Continuation in the cost weight: the minimum-time plan (eta = 0), then eta raised by
+      // factors of at most 3 toward the requested value, each solve warm-started by the last
+      // verified one; a rung that fails is retried at the geometric midpoint. Through the jet
+      // stream the dynamics are open-loop unstable, and a large change of the cost sends SLSQP's
+      // first quasi-Newton steps far outside their linear range.
+      PlanOptions o = opt;
+      o.cost_continuation = false;
+      double done = 0.0, next = std::min(scenario.eta, 0.05);
+      bool have_done = false;
+      for (int rung = 0; rung < opt.max_continuation_rungs; ++rung) {
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (elapsed > opt.max_time_s) break;
+        const double eta_k = have_done ? next : 0.0;
+        Scenario step = scenario;
+        step.eta = eta_k;
+        o.warm_start = warm;
+        o.max_time_s = opt.max_time_s - elapsed;
+        PlanResult pre = planAscent(model, step, o, solver);
+        res.iterations += pre.iterations;
+        res.evaluations += pre.evaluations;
+        res.gradient_evaluations += pre.gradient_evaluations;
+        for (StageReport st : pre.stages) {
+          st.status = "eta=" + std::to_string(eta_k) + ":" + st.status;
+          res.stages.push_back(st);
+        }
+        if (pre.success) {
+          warm = pre.schedule;
+          grid = {opt.nodes};
+          if (!have_done) {
+            have_done = true;
+            continue;
+          }
+          done = eta_k;
+          if (eta_k >= scenario.eta) {  // reached the requested cost: this is the plan
+            pre.scenario = scenario;
+            pre.iterations = res.iterations;
+            pre.evaluations = res.evaluations;
+            pre.gradient_evaluations = res.gradient_evaluations;
+            pre.stages = res.stages;
+            pre.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            return pre;
+          }
+          next = std::min(scenario.eta, 3.0 * std::max(eta_k, 1e-9));
+        } else {
+          if (!have_done) break;  // no minimum-time plan: start the full cost from the generic guess
+          next = done > 0.0 ? std::sqrt(done * eta_k) : eta_k / 3.0;
+        }
+      }
+    }
+    if (!warm) first = initialGuess(model, scenario, grid.front());
+    ControlSchedule guess = warm ? *warm : first.controls;
     Trajectory guess_states = first.flown;  // empty for a warm start: the controls are replayed
     SolverResult sr;
     for (std::size_t g = 0; g < grid.size(); ++g) {
@@ -120,11 +172,15 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
       bool polished = false;
       int iterations = 0, evaluations = 0;
       Eigen::VectorXd z = z0;
+      const bool final_stage = g + 1 == grid.size();
+      std::optional<std::pair<Eigen::VectorXd, SolverResult>> best_verified;
+      double best_objective = 0.0;
       for (int attempt = 0; attempt <= opt.max_restarts; ++attempt) {
         SolverOptions so = opt.solver;
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         so.max_time_s = std::max(0.1, std::min(so.max_time_s, opt.max_time_s - elapsed));
         so.on_iteration = opt.on_iteration;
+        if (opt.screen_constraints) nlp.screen(z, opt.screen_margin, opt.screen_max_count);
         sr = solver->solve(nlp, z, so);
         iterations += sr.iterations;
         evaluations += sr.evaluations;
@@ -135,7 +191,29 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
           polished = polished || pr.iterations > 0;
         }
         z = sr.z;
-        if (pr.final_violation <= 10.0 * opt.polish_tolerance || sr.status == "MAXTIME_REACHED") break;
+        if (sr.status == "MAXTIME_REACHED") break;
+        if (!final_stage) {
+          if (pr.final_violation <= 10.0 * opt.polish_tolerance) break;
+          continue;
+        }
+        // On the final grid the verifier decides: a restart only when the replay fails.
+        const VerificationReport v = verifyPlan(model, scenario, nlp.schedule(z), nlp.totalSteps(), opt.tolerances);
+        if (v.ok()) {
+          // Keep the best verified point; restart from it while it is not first-order optimal
+          // (SLSQP can stop on a stalled line search that NLopt reports as FTOL_REACHED).
+          NlpEvaluation ev;
+          nlp.evaluate(z, false, ev);
+          if (!best_verified || ev.objective < best_objective) {
+            best_verified.emplace(z, sr);
+            best_objective = ev.objective;
+          }
+          const double kkt = checkOptimality(nlp, z).stationarity;
+          if (sr.solver_converged && kkt <= opt.kkt_tolerance) break;
+        }
+      }
+      if (best_verified) {  // the best verified point of all attempts
+        sr = best_verified->second;
+        sr.z = best_verified->first;
       }
       sr.iterations = iterations;
       sr.evaluations = evaluations;
@@ -153,6 +231,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
         res.final_time_s = nlp.finalTime(sr.z);
         res.energy = nlp.energy(sr.z);
         res.cost = scenario.xi * res.final_time_s + scenario.eta * res.energy;
+        res.kkt_residual = checkOptimality(nlp, sr.z).stationarity;
+        res.first_order_optimal = res.kkt_residual <= opt.kkt_tolerance;
       }
       if (sr.status == "FORCED_STOP" || sr.status == "MAXTIME_REACHED" || sr.status == "FAILURE") {
         if (g + 1 < grid.size()) {  // report the stage that stopped
@@ -183,8 +263,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
         const PolishResult pr = polishFeasibility(single, zs, opt.polish_tolerance);
         const ControlSchedule polished = single.schedule(pr.z);
         VerificationReport v = verifyPlan(model, scenario, polished, single.totalSteps(), opt.tolerances);
-        if (v.ok() || (!res.verification.ok() && v.max_violation < res.verification.max_violation &&
-                       v.terminal_position_error_m < res.verification.terminal_position_error_m)) {
+        if (v.ok()) {
           res.schedule = polished;
           res.final_time_s = single.finalTime(pr.z);
           res.energy = single.energy(pr.z);
@@ -201,7 +280,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     res.success = sr.solver_converged && res.verification.ok() && res.nodes == opt.nodes;
     std::ostringstream msg;
     if (res.success)
-      msg << "converged (" << sr.status << ") and " << res.verification.summary();
+      msg << "converged (" << sr.status << ") and " << res.verification.summary() << "; first-order residual "
+          << res.kkt_residual << (res.first_order_optimal ? " (a KKT point)" : " (feasible, not proven optimal)");
     else if (!sr.solver_converged)
       msg << "not converged: " << sr.message << "; " << res.verification.summary();
     else

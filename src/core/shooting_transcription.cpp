@@ -142,6 +142,29 @@ Trajectory ShootingTranscription::trajectory(const Eigen::VectorXd& z) const {
   return tr;
 }
 
+int ShootingTranscription::screen(const Eigen::VectorXd& z, double margin, int max_count) {
+  const std::vector<PathConstraint>& types = constraints_.active();
+  const int nc = static_cast<int>(types.size());
+  individual_row_.assign(static_cast<std::size_t>(totalSteps()) * nc, -1);
+  individual_count_ = 0;
+  Trajectory tr;
+  try {
+    tr = trajectory(z);
+  } catch (const std::exception&) {
+    return 0;
+  }
+  for (int k = 0; k < totalSteps() && individual_count_ < max_count; ++k) {
+    const State& x = tr.states[k + 1];  // the state at the end of step k
+    if (!x.allFinite()) break;
+    for (int c = 0; c < nc && individual_count_ < max_count; ++c) {
+      const double v =
+          constraints_.evaluate(types[c], x, tr.controls[k + 1], false).value / constraints_.scale(types[c]);
+      if (v > -margin) individual_row_[k * nc + c] = individual_count_++;
+    }
+  }
+  return individual_count_;
+}
+
 void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEvaluation& out) {
   const int n = numVariables(), N = intervals(), M = steps_, tcol = 3 * nodes_, S = segments();
   const std::vector<PathConstraint>& types = constraints_.active();
@@ -153,12 +176,13 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
   const int n_defects = kStateDim * (S - 1);
 
   out.has_gradients = grad;
-  out.inequalities.setConstant(N * nc, -std::numeric_limits<double>::infinity());
+  const int m_agg = N * nc;
+  out.inequalities.setConstant(numInequalities(), -std::numeric_limits<double>::infinity());
   out.equalities.setZero(numEqualities());
   if (grad) {
     out.gradient.setZero(n);
     out.equality_jacobian.setZero(numEqualities(), n);
-    out.inequality_jacobian.setZero(N * nc, n);
+    out.inequality_jacobian.setZero(numInequalities(), n);
   }
 
   // Cost (Eq. 23) with the energy integral exact for linear segments.
@@ -173,8 +197,14 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
         out.gradient(3 * (i + 1) + c) += scenario_.eta * 0.5 * dti * (a + 2 * b) / 3.0 * cs(c) / tref;
       }
     }
-  out.objective = (scenario_.xi * tf + scenario_.eta * e) / tref;
-  if (grad) out.gradient(tcol) = scenario_.xi + scenario_.eta * e / tf;  // d(J/tref)/d(tf/tref)
+  // J / (t_ref (xi + eta/2)): O(1) whatever the weights (the energy rate is at most ~0.6 at full
+  // throttle), so SLSQP's first steps and merit function see the same scale in every case.
+  const double js = 1.0 / (scenario_.xi + 0.5 * scenario_.eta);
+  out.objective = js * (scenario_.xi * tf + scenario_.eta * e) / tref;
+  if (grad) {
+    out.gradient.head(3 * nodes_) *= js;
+    out.gradient(tcol) = js * (scenario_.xi + scenario_.eta * e / tf);  // d(J/tref)/d(tf/tref)
+  }
 
   // Forward propagation of each segment with sensitivities Sx = dx/dz (6 x n). Within segment s
   // only its start-state columns, the columns of nodes already reached and t_f are non-zero.
@@ -205,12 +235,15 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
           Sx.middleCols<3>(3 * i) += ((1 - sa) * J.du_start + (1 - sm) * J.du_mid + (1 - sb) * J.du_end) * D;
           Sx.middleCols<3>(3 * (i + 1)) += (sa * J.du_start + sm * J.du_mid + sb * J.du_end) * D;
         }
-        // Path constraints at the end of this step; keep each type's maximum over the interval.
+        // Path constraints at the end of this step: a screened pair has its own row, the others
+        // feed their type's maximum over the interval.
+        const int step = i * M + j;
         for (int c = 0; c < nc; ++c) {
-          const int row = i * nc + c;
+          const int own = individual_row_.empty() ? -1 : individual_row_[step * nc + c];
+          const int row = own >= 0 ? m_agg + own : i * nc + c;
           const double scale = constraints_.scale(types[c]);
           const ConstraintValue g = constraints_.evaluate(types[c], x, ub, grad);
-          if (g.value / scale > out.inequalities(row)) {
+          if (own >= 0 || g.value / scale > out.inequalities(row)) {
             out.inequalities(row) = g.value / scale;
             if (grad) {
               out.inequality_jacobian.row(row) = g.dx * Sx / scale;
@@ -235,6 +268,10 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
       }
     }
   }
+
+  // An interval whose steps are all screened leaves its maximum empty: a constant, inactive row.
+  for (int r = 0; r < m_agg; ++r)
+    if (std::isinf(out.inequalities(r))) out.inequalities(r) = -1.0;
 
   // Terminal conditions (Eq. 25) on the last segment's end.
   const BoundaryConditions& bc = scenario_.boundary;

@@ -26,6 +26,20 @@ struct PlanOptions {
   double polish_tolerance = 1e-9;
   /// SLSQP restarts from the polished point while it is still infeasible (each within max_time_s).
   int max_restarts = 4;
+  /// With eta > 0, first solve the minimum-time problem (eta = 0) and start the full cost from it.
+  bool cost_continuation = true;
+  int max_continuation_rungs = 16;  ///< solves spent on that continuation at most
+  /// First-order optimality residual (optimality_check.h) below which a verified point is taken
+  /// as converged; above it SLSQP is restarted from the point. 0.05: case 1, a clean optimum,
+  /// measures 0.01 (the per-interval maxima are not smooth, so the floor is not 0).
+  double kkt_tolerance = 0.05;
+  /// Screening (ShootingTranscription::screen) before every SLSQP start, with this margin in
+  /// scaled units (50 m of altitude, 0.005 rad of gamma, 500 m of airspace, 0.05 m/s of climb).
+  /// Off by default: measured on case 2 it finds a better plan (5.31 h against 5.67 h) but takes
+  /// ~50 s instead of ~8 s (docs/RESULTS.md).
+  bool screen_constraints = false;
+  double screen_margin = 0.05;
+  int screen_max_count = 4000;  ///< individual path constraints at most
   /// Coarse-to-fine grids solved first (each warm-starts the next); nodes below `nodes` only.
   /// Empty by default: measured, an 11-node first stage led case 1 into a 4.59 h local minimum
   /// and case 2 off its path (docs/RESULTS.md).
@@ -58,8 +72,10 @@ struct PlanResult {
   Trajectory trajectory;     ///< every RK4 step, re-integrated by the verifier
   VerificationReport verification;
   double final_time_s = 0.0;
-  double energy = 0.0;  ///< int 1/2 |u|^2 dt, s (throttle, radians)
-  double cost = 0.0;    ///< xi t_f + eta energy, s
+  double energy = 0.0;               ///< int 1/2 |u|^2 dt, s (throttle, radians)
+  double cost = 0.0;                 ///< xi t_f + eta energy, s
+  double kkt_residual = 0.0;         ///< first-order optimality residual of the returned plan (0 = KKT point)
+  bool first_order_optimal = false;  ///< kkt_residual <= PlanOptions::kkt_tolerance
   int nodes = 0;
   int steps = 0;
   int iterations = 0;  ///< summed over stages

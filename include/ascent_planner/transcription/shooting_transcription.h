@@ -30,7 +30,7 @@ struct TranscriptionOptions {
 /// Decision vector z = [Tr_0, a_0/a_max, phi_0/phi_max, ..., Tr_N, a_N/a_max, phi_N/phi_max,
 /// t_f/t_ref, x_1/s_x, ..., x_{S-1}/s_x] with x_s the state at the start of segment s and s_x the
 /// state scales. Cost (Eq. 23) J = xi t_f + eta int 1/2 |u|^2 dt, exact for linear-in-time
-/// controls, over t_ref. Equalities: continuity of each segment's end with the next start, then
+/// controls, over t_ref (xi + eta / 2). Equalities: continuity of each segment's end with the next start, then
 /// the terminal gamma, heading (wrapped to +-pi), north, east, altitude (Eq. 25; positions in km,
 /// angles in rad). Inequalities: each path constraint's maximum over the integration steps of
 /// each control interval (Eq. 26 at every step, aggregated per interval), over its scale.
@@ -40,7 +40,9 @@ class ShootingTranscription final : public NlpProblem {
 
   int numVariables() const override { return 3 * nodes_ + 1 + kStateDim * (segments() - 1); }
   int numEqualities() const override { return kStateDim * (segments() - 1) + 5; }
-  int numInequalities() const override { return intervals() * static_cast<int>(constraints_.active().size()); }
+  int numInequalities() const override {
+    return intervals() * static_cast<int>(constraints_.active().size()) + individual_count_;
+  }
   Eigen::VectorXd lowerBounds() const override;
   Eigen::VectorXd upperBounds() const override;
   void evaluate(const Eigen::VectorXd& z, bool with_gradients, NlpEvaluation& out) override;
@@ -65,6 +67,14 @@ class ShootingTranscription final : public NlpProblem {
   double energy(const Eigen::VectorXd& z) const;
   const PathConstraintSet& constraints() const { return constraints_; }
 
+  /// Screening of the path constraints: every (step, constraint) pair whose scaled value at z is
+  /// above -margin becomes an inequality of its own (smooth), and the per-interval maxima then
+  /// cover only the remaining steps. Riding a bound for hours (case 1 at the gamma limit, the jet
+  /// cases at the ground) otherwise makes the interval maximum switch its arg-max from one
+  /// iterate to the next, and SLSQP's quasi-Newton model stalls. Call between solves only: it
+  /// changes numInequalities(). Returns the number of individual constraints (at most max_count).
+  int screen(const Eigen::VectorXd& z, double margin = 0.05, int max_count = 4000);
+
  private:
   Control controlScale() const;
   int stateColumn(int segment) const { return 3 * nodes_ + 1 + kStateDim * (segment - 1); }
@@ -75,7 +85,9 @@ class ShootingTranscription final : public NlpProblem {
   TranscriptionOptions opt_;
   PathConstraintSet constraints_;
   int nodes_, steps_;
-  std::vector<int> segment_start_;  ///< first interval of each segment
+  std::vector<int> segment_start_;   ///< first interval of each segment
+  std::vector<int> individual_row_;  ///< per (step, constraint): its own row, or -1 (aggregated)
+  int individual_count_ = 0;
   State state_scale_;
 };
 
