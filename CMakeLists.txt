@@ -21,7 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
-add_message_files(FILES PlanControls.msg PlanTrajectory.msg ReferenceState.msg)
+add_message_files(FILES PlanControls.msg PlanTrajectory.msg ReferenceState.msg WindProfile.msg)
 add_service_files(FILES PlanAscent.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
 
@@ -49,7 +49,8 @@ add_library(ascent_planner_core
   src/core/ascent_planner.cpp
   src/core/scenario_loader.cpp
   src/core/feasibility_polish.cpp
-  src/core/optimality_check.cpp)
+  src/core/optimality_check.cpp
+  src/core/wind_profile_loader.cpp)
 target_include_directories(ascent_planner_core PUBLIC include)
 target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp NLopt::nlopt)
 target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)
@@ -76,7 +77,7 @@ install(TARGETS ascent_planner_core ascent_planner_ros ascent_planner_node ascen
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ascent_planner/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -85,13 +86,21 @@ if(CATKIN_ENABLE_TESTING)
     test/test_vehicle.cpp
     test/test_dynamics.cpp
     test/test_config.cpp
+    test/test_wind_profiles.cpp
     test/test_main.cpp)
   target_link_libraries(test_model ascent_planner_core)
-  target_compile_definitions(test_model PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_compile_definitions(test_model PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    ASCENT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
   catkin_add_gtest(test_solver test/test_solver.cpp test/test_main.cpp)
   target_link_libraries(test_solver ascent_planner_core)
   target_compile_definitions(test_solver PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+  # Command line and scripts (plot_ascent, reproduce_paper), unittest with JUnit output.
+  catkin_run_tests_target("pyunit" test_scripts "pyunit-test_scripts.xml"
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_scripts.py
+            --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_scripts.xml
+    DEPENDENCIES ascent_plan)
 
   # Integration tests with their own master (rostest).
   find_package(rostest REQUIRED)

@@ -11,7 +11,7 @@ ASCENT_PACKAGES=(
   librostest-dev python3-rostest rosbash ros-core python3-rosservice python3-rostopic
   python3-std-msgs python3-std-srvs python3-geometry-msgs python3-nav-msgs python3-visualization-msgs
   libnlopt-cxx-dev libeigen3-dev googletest libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-  python3-yaml python3-numpy python3-matplotlib clang-format
+  python3-yaml python3-numpy python3-matplotlib clang-format clang libclang-rt-14-dev
 )
 
 ascent_install_missing() {

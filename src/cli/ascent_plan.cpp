@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/environment/wind_profile_loader.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
 #include "ascent_planner/solver/ascent_planner.h"
@@ -31,7 +32,11 @@ void addCommon(CLI::App* sub, CommonOptions& o) {
   sub->add_option("--config", o.config, "model configuration YAML (default: the package's config/via200.yaml)")
       ->check(CLI::ExistingFile);
   sub->add_option("--wind", o.wind,
-                  "wind model: none, jet_stream or profile:<name> (default: the config's wind.default)");
+                  "wind model: none, jet_stream, profile:<name> or file:<path> (default: the config's wind.default)");
+  sub->add_option_function<std::string>(
+         "--wind-profile", [&o](const std::string& f) { o.wind = "file:" + f; },
+         "wind from a Wyoming TEXT:LIST sounding or a CSV altitude_m,wind_east_mps,wind_north_mps")
+      ->check(CLI::ExistingFile);
 }
 
 std::string configPath(const CommonOptions& o) {
@@ -113,6 +118,7 @@ struct SolveOptions {
   int steps = 1000;
   double max_time_s = 60.0;
   bool quiet = false;
+  bool hold_wind = false;
 };
 
 void addSolveOptions(CLI::App* sub, SolveOptions& s) {
@@ -122,6 +128,7 @@ void addSolveOptions(CLI::App* sub, SolveOptions& s) {
   sub->add_option("--steps", s.steps, "RK4 steps of the trajectory, at least (default 1000)");
   sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default 60)");
   sub->add_flag("--quiet", s.quiet, "no progress on stderr");
+  sub->add_flag("--hold-wind", s.hold_wind, "allow a wind profile that stops below the target (hold its last value)");
 }
 
 std::string scenariosPath(const SolveOptions& s) {
@@ -133,6 +140,8 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   const ScenarioSet set = loadScenarios(scenariosPath(s), config);
   Scenario scenario = set.get(s.scenario.empty() ? set.default_name : s.scenario);
   if (!o.wind.empty()) scenario.wind = o.wind;
+  scenario.hold_wind_above_profile = s.hold_wind;
+  validateScenario(scenario, config.wind);
   const AirshipDynamics model(config.model, makeWind(config.wind, scenario.wind));
   PlanOptions po;
   po.nodes = s.nodes;
@@ -143,6 +152,26 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   if (!s.csv.empty() && !r.trajectory.empty()) writeTrajectoryCsv(s.csv, model, r.trajectory);
   std::cout << cli::planJson(r).dump(2) << std::endl;
   return r.success ? 0 : 1;
+}
+
+int runWind(const CommonOptions& o, double step_m) {
+  const PlannerConfig c = loadConfig(configPath(o));
+  const std::string name = o.wind.empty() ? c.wind.default_model : o.wind;
+  const WindModelPtr w = makeWind(c.wind, name);
+  double top = 26000.0;
+  if (name.rfind("file:", 0) == 0) {
+    const LoadedWindProfile p = loadWindProfile(name.substr(5));
+    top = p.wind.altitude_m.back();
+    std::cerr << p.source << ": " << p.wind.altitude_m.size() << " levels, " << p.skipped_rows
+              << " rows skipped (missing fields), " << p.duplicate_rows << " duplicate heights dropped; heights above "
+              << p.reference_altitude_m << " m\n";
+  }
+  std::printf("altitude_m,wind_east_mps,wind_north_mps,dwind_east_dh,dwind_north_dh\n");
+  for (double h = 0.0; h <= top + 1e-9; h += step_m) {
+    const WindSample s = w->at(h);
+    std::printf("%.1f,%.6f,%.6f,%.8f,%.8f\n", h, s.east_mps, s.north_mps, s.deast_dh, s.dnorth_dh);
+  }
+  return 0;
 }
 
 int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
@@ -228,6 +257,12 @@ int main(int argc, char** argv) {
   solve->add_option("--scenario", solve_s.scenario, "scenario name (default: the file's default)");
   solve->add_option("--csv", solve_s.csv, "write the trajectory CSV here");
 
+  CommonOptions wind_o;
+  double wind_step = 100.0;
+  CLI::App* wind = app.add_subcommand("wind", "print the interpolated wind profile as CSV on an altitude grid");
+  addCommon(wind, wind_o);
+  wind->add_option("--step-m", wind_step, "grid step, m (default 100)")->check(CLI::Range(1.0, 10000.0));
+
   CommonOptions bench_o;
   SolveOptions bench_s;
   int bench_repeat = 1;
@@ -247,6 +282,7 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
     if (solve->parsed()) return runSolve(solve_o, solve_s);
     if (bench->parsed()) return runBench(bench_o, bench_s, bench_repeat);
+    if (wind->parsed()) return runWind(wind_o, wind_step);
     if (rep->parsed()) {
       cli::printModelReport(cli::loadModel(configPath(rep_o), rep_o.wind), std::cout);
       return 0;

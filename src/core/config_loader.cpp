@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "ascent_planner/environment/tabulated_wind.h"
+#include "ascent_planner/environment/wind_profile_loader.h"
 #include "yaml_reader.h"
 
 namespace ascent_planner {
@@ -179,10 +180,14 @@ PlannerConfig parseConfig(const std::string& yaml_text, const std::string& sourc
 WindModelPtr makeWind(const WindConfig& config, const std::string& name) {
   if (name == "none" || name == "calm") return std::make_shared<CalmWind>();
   if (name == "jet_stream") return std::make_shared<JetStreamWind>(config.jet_stream);
+  if (name.rfind("file:", 0) == 0) {  // a sounding or CSV profile file (wind_profile_loader.h)
+    const LoadedWindProfile p = loadWindProfile(name.substr(5));
+    return std::make_shared<TabulatedWind>(p.wind.name, p.wind.altitude_m, p.wind.east_mps, p.wind.north_mps);
+  }
   const std::string key = name.rfind("profile:", 0) == 0 ? name.substr(8) : name;
   const auto it = config.profiles.find(key);
   if (it == config.profiles.end()) {
-    std::string known = "none, jet_stream";
+    std::string known = "none, jet_stream, file:<path>";
     for (const auto& kv : config.profiles) known += ", profile:" + kv.first;
     throw ConfigError("unknown wind model '" + name + "' (known: " + known + ")");
   }

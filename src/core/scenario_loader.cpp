@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ascent_planner/environment/tabulated_wind.h"
 #include "yaml_reader.h"
 
 namespace ascent_planner {
@@ -111,7 +112,16 @@ void validateScenario(const Scenario& s, const WindConfig& winds) {
   if (!std::isfinite(s.xi) || s.xi < 0.0) fail("xi must be finite and >= 0");
   if (!std::isfinite(s.eta) || s.eta < 0.0) fail("eta must be finite and >= 0");
   if (s.xi == 0.0 && s.eta == 0.0) fail("xi and eta cannot both be 0 (the cost would be zero)");
-  makeWind(winds, s.wind);  // throws for an unknown wind name
+  WindModelPtr wind;
+  try {
+    wind = makeWind(winds, s.wind);
+  } catch (const std::exception& e) {
+    fail(std::string("wind: ") + e.what());
+  }
+  if (const auto* table = dynamic_cast<const TabulatedWind*>(wind.get()))
+    if (table->maxAltitude() < s.boundary.target_altitude_m && !s.hold_wind_above_profile)
+      fail("wind: profile " + s.wind + " ends at " + std::to_string(table->maxAltitude()) +
+           " m, below the target altitude; allow holding its last value (hold_wind) or use a longer profile");
   const ConstraintBounds& b = s.bounds;
   const BoundaryConditions& bc = s.boundary;
   if (!std::isfinite(bc.target_altitude_m) || bc.target_altitude_m < b.altitude_min_m ||

@@ -6,6 +6,7 @@
 #include <nav_msgs/Path.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "ascent_planner/io/trajectory_csv.h"
 #include "ascent_planner/ros/ros_conversions.h"
 
 namespace ascent_planner {
@@ -33,11 +34,33 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   traj_pub_ = pnh_.advertise<PlanTrajectory>("trajectory", 1, true);
   marker_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   ref_pub_ = pnh_.advertise<ReferenceState>("reference", 10);
+  ref_marker_pub_ = pnh_.advertise<visualization_msgs::Marker>("reference_marker", 10);
   plan_srv_ = nh_.advertiseService("plan_ascent", &PlannerNode::plan, this);
+  wind_sub_ = pnh_.subscribe("wind_profile", 1, &PlannerNode::windProfile, this);
   start_srv_ = pnh_.advertiseService("start", &PlannerNode::start, this);
   ref_timer_ = nh_.createTimer(ros::Duration(1.0 / reference_rate_hz_), &PlannerNode::publishReference, this);
   ROS_INFO_STREAM("ascent_planner: " << scenarios_.scenarios.size() << " scenarios from " << scenarios_file
                                      << ", default '" << default_scenario_ << "', frame '" << frame_id_ << "'");
+}
+
+void PlannerNode::windProfile(const WindProfile::ConstPtr& m) {
+  auto reject = [&](const std::string& why) {
+    ROS_ERROR_STREAM("wind_profile from '" << m->source << "' rejected: " << why << "; the previous profile stays");
+  };
+  if (m->altitude.size() < 2) return reject("altitude needs at least two levels");
+  if (m->wind_east.size() != m->altitude.size()) return reject("wind_east must have as many entries as altitude");
+  if (m->wind_north.size() != m->altitude.size()) return reject("wind_north must have as many entries as altitude");
+  for (std::size_t i = 0; i < m->altitude.size(); ++i) {
+    if (!std::isfinite(m->altitude[i]) || !std::isfinite(m->wind_east[i]) || !std::isfinite(m->wind_north[i]))
+      return reject("entry " + std::to_string(i) + " is not finite");
+    if (i > 0 && !(m->altitude[i] > m->altitude[i - 1]))
+      return reject("altitude must strictly increase (entry " + std::to_string(i) + ")");
+  }
+  WindProfileData p{"current", m->altitude, m->wind_east, m->wind_north};
+  std::lock_guard<std::mutex> lock(wind_mutex_);
+  config_.wind.profiles["current"] = p;
+  ROS_INFO_STREAM("wind_profile: " << m->altitude.size() << " levels from '" << m->source << "' up to "
+                                   << m->altitude.back() << " m; requests use it with wind: 'current'");
 }
 
 Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
@@ -54,7 +77,8 @@ Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
     s.xi = req.xi;
     s.eta = req.eta;
   }
-  if (!req.wind.empty()) s.wind = req.wind;
+  if (!req.wind.empty()) s.wind = req.wind == "current" ? "profile:current" : req.wind;
+  s.hold_wind_above_profile = req.hold_wind;
   if (req.use_initial_state) {
     s.boundary.initial << req.initial_speed, req.initial_gamma, req.initial_heading, req.initial_north,
         req.initial_east, req.initial_altitude;
@@ -66,9 +90,14 @@ Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
     s.boundary.target_heading_rad = req.target_heading;
     s.boundary.target_gamma_rad = req.target_gamma;
   }
+  std::lock_guard<std::mutex> lock(wind_mutex_);
+  if (s.wind == "profile:current" && !config_.wind.profiles.count("current"))
+    throw std::invalid_argument("wind: 'current' needs a profile on ~wind_profile first");
   try {
     validateScenario(s, config_.wind);
   } catch (const ConfigError& e) {  // unknown wind
+    throw std::invalid_argument(std::string("wind: ") + e.what());
+  } catch (const InputFileError& e) {  // a bad profile file
     throw std::invalid_argument(std::string("wind: ") + e.what());
   }
   return s;
@@ -109,7 +138,12 @@ bool PlannerNode::plan(PlanAscent::Request& req, PlanAscent::Response& res) {
     ROS_WARN_STREAM("plan_ascent: invalid request: " << res.message);
     return true;
   }
-  auto model = std::make_shared<AirshipDynamics>(base_model_->withWind(makeWind(config_.wind, scenario.wind)));
+  WindModelPtr wind;
+  {
+    std::lock_guard<std::mutex> lock(wind_mutex_);
+    wind = makeWind(config_.wind, scenario.wind);
+  }
+  auto model = std::make_shared<AirshipDynamics>(base_model_->withWind(wind));
   po.on_iteration = [](const IterationInfo& i) {
     ROS_DEBUG_STREAM_THROTTLE(0.5, "plan_ascent: iteration " << i.iteration << " cost " << i.objective << " violation "
                                                              << i.max_violation << " elapsed " << i.elapsed_s << " s");
@@ -185,6 +219,7 @@ void PlannerNode::publishReference(const ros::TimerEvent&) {
   const double t = (now - start).toSec();
   ReferenceState ref = ros_conversions::toReference(*model, *plan, t, frame_id_, now);
   ref_pub_.publish(ref);
+  if (ref_marker_pub_.getNumSubscribers() > 0) ref_marker_pub_.publish(ros_conversions::toReferenceMarker(ref));
   if (ref.final) {
     std::lock_guard<std::mutex> lock(plan_mutex_);
     if (current_plan_ == plan && reference_start_ == start) reference_active_ = false;  // stops at the end of the plan

@@ -197,5 +197,26 @@ ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan,
   return r;
 }
 
+visualization_msgs::Marker toReferenceMarker(const ReferenceState& ref) {
+  visualization_msgs::Marker m;
+  m.header = ref.header;
+  m.ns = "reference";
+  m.id = 0;
+  m.type = visualization_msgs::Marker::ARROW;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.position = ref.position;
+  State x = State::Zero();
+  x(kGamma) = ref.gamma;
+  x(kHeading) = ref.heading;
+  m.pose.orientation = toEnuOrientation(x);
+  m.scale.x = 8000.0;  // an airship of 200 m would be invisible at the scale of the airspace
+  m.scale.y = m.scale.z = 1500.0;
+  m.color.r = 1.0;
+  m.color.g = 1.0;
+  m.color.b = 0.2;
+  m.color.a = 1.0;
+  return m;
+}
+
 }  // namespace ros_conversions
 }  // namespace ascent_planner

@@ -46,8 +46,9 @@ PlannerConfig loadConfig(const std::string& path);
 /// The same from YAML text; `source` names it in messages.
 PlannerConfig parseConfig(const std::string& yaml_text, const std::string& source = "<string>");
 
-/// Builds a wind model by name: "none", "jet_stream" or "profile:<name>" (or a bare profile name).
-/// @throws ConfigError for an unknown name.
+/// Builds a wind model by name: "none", "jet_stream", "profile:<name>" (or a bare profile name)
+/// or "file:<path>" (a Wyoming sounding or a CSV profile, wind_profile_loader.h).
+/// @throws ConfigError for an unknown name, InputFileError for a bad file.
 WindModelPtr makeWind(const WindConfig& config, const std::string& name);
 
 }  // namespace ascent_planner

@@ -11,6 +11,7 @@
 #include <std_srvs/Trigger.h>
 
 #include "ascent_planner/PlanAscent.h"
+#include "ascent_planner/WindProfile.h"
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/io/config_loader.h"
 #include "ascent_planner/io/scenario_loader.h"
@@ -33,6 +34,9 @@ class PlannerNode {
   bool plan(PlanAscent::Request& req, PlanAscent::Response& res);
   bool start(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void publishReference(const ros::TimerEvent&);
+  /// ~wind_profile: validates and stores the profile (no solving here); a bad message is
+  /// rejected with the field named and the previous profile stays in effect.
+  void windProfile(const WindProfile::ConstPtr& msg);
   /// Builds the scenario of a request; throws std::invalid_argument naming the field.
   Scenario scenarioFor(const PlanAscent::Request& req) const;
 
@@ -45,7 +49,9 @@ class PlannerNode {
   std::shared_ptr<const AirshipDynamics> base_model_;
 
   ros::ServiceServer plan_srv_, start_srv_;
-  ros::Publisher path_pub_, traj_pub_, marker_pub_, ref_pub_;
+  ros::Subscriber wind_sub_;
+  mutable std::mutex wind_mutex_;  ///< guards config_.wind.profiles["current"]
+  ros::Publisher path_pub_, traj_pub_, marker_pub_, ref_pub_, ref_marker_pub_;
   ros::Timer ref_timer_;
 
   std::mutex solve_mutex_;  ///< held during a solve: a concurrent request is answered BUSY

@@ -34,5 +34,8 @@ visualization_msgs::MarkerArray toMarkers(const PlanResult& plan, const std::str
 ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan, double t, const std::string& frame_id,
                            const ros::Time& stamp);
 
+/// An arrow at the reference position along the air-relative velocity, for RViz.
+visualization_msgs::Marker toReferenceMarker(const ReferenceState& ref);
+
 }  // namespace ros_conversions
 }  // namespace ascent_planner

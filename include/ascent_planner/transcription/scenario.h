@@ -19,6 +19,9 @@ struct Scenario {
   bool gamma_limit = true;
   /// T V <= propulsive_power_max_w along the path (MODEL-NOTES, off in cases 1-4).
   bool power_limit = false;
+  /// A tabulated wind that stops below the target altitude is refused unless this is set; then
+  /// its last value is held above the table.
+  bool hold_wind_above_profile = false;
   BoundaryConditions boundary;
   ConstraintBounds bounds;
 };

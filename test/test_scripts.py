@@ -1,0 +1,172 @@
+#!/usr/bin/python3
+"""Tests of the command line and the scripts (run by `make run_tests` through catkin).
+
+Writes JUnit XML to the path given with --xml, like gtest does, so catkin_test_results counts it.
+"""
+import importlib.machinery
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+import xml.etree.ElementTree as ET
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TOOL = os.environ.get("ASCENT_PLAN", os.path.join(ROOT, ".devel/lib/ascent_planner/ascent_plan"))
+PY = "/usr/bin/python3"
+
+
+def run(*args):
+    return subprocess.run([TOOL, *args], capture_output=True, text=True)
+
+
+def load_script(name):
+    loader = importlib.machinery.SourceFileLoader(name, os.path.join(ROOT, "scripts", name))
+    spec = importlib.util.spec_from_loader(name, loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
+class CommandLine(unittest.TestCase):
+    def test_trim_prints_the_documented_keys(self):
+        r = run("trim", "--altitude-m", "0", "--gamma-deg", "0")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d = json.loads(r.stdout)
+        for k in ("speed_mps", "alpha_deg", "thrust_n"):
+            self.assertIn(k, d)
+        self.assertAlmostEqual(d["speed_mps"], 8.43, delta=0.005 * 8.43)
+
+    def test_environment_prints_the_documented_keys(self):
+        r = run("environment", "--altitude-m", "12135")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d = json.loads(r.stdout)
+        for k in ("density_kgpm3", "temperature_k", "pressure_pa", "wind_east_mps", "wind_north_mps", "total_mass_kg"):
+            self.assertIn(k, d)
+        self.assertAlmostEqual(d["wind_east_mps"], 42.6254, places=4)
+
+    def test_bad_arguments_and_files_fail_with_a_message(self):
+        for args in (["trim", "--altitude-m", "abc", "--gamma-deg", "0"], ["trim", "--gamma-deg", "0"], ["nonsense"],
+                     ["environment", "--altitude-m", "0", "--config", "/nonexistent.yaml"]):
+            r = run(*args)
+            self.assertNotEqual(r.returncode, 0, args)
+            self.assertTrue(r.stderr.strip() or r.stdout.strip(), args)
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
+            f.write("airship: {mass_kg: 1}\n")
+        r = run("environment", "--altitude-m", "0", "--config", f.name)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("missing key", r.stderr)
+
+    def test_simulate_writes_the_trajectory_csv(self):
+        with tempfile.TemporaryDirectory() as d:
+            ctrl, out = os.path.join(d, "c.csv"), os.path.join(d, "t.csv")
+            with open(ctrl, "w") as f:
+                f.write("time_s,throttle,alpha_rad,bank_rad\n0,1,0.03,0\n600,1,0.03,0.05\n")
+            r = run("simulate", "--controls", ctrl, "--csv", out, "--dt-s", "10")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(out) as f:
+                lines = f.read().splitlines()
+            self.assertEqual(lines[0], "time_s,speed_mps,gamma_rad,heading_rad,north_m,east_m,altitude_m,throttle,"
+                                       "thrust_n,alpha_rad,bank_rad,wind_north_mps,wind_east_mps")
+            self.assertEqual(len(lines), 1 + 61)
+            with open(ctrl, "w") as f:
+                f.write("time_s,throttle,alpha_rad,bank_rad\n0,1,0.03,0\n600,1,abc,0\n")
+            r = run("simulate", "--controls", ctrl, "--csv", out)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn(":3:", r.stderr)  # names the line
+
+
+class PlotAscent(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp()
+        ctrl = os.path.join(cls.dir, "c.csv")
+        with open(ctrl, "w") as f:
+            f.write("time_s,throttle,alpha_rad,bank_rad\n0,1,0.03,0\n1800,1,0.02,0.08\n3600,0.8,0.02,-0.05\n")
+        cls.csv = os.path.join(cls.dir, "traj.csv")
+        r = run("simulate", "--controls", ctrl, "--csv", cls.csv)
+        assert r.returncode == 0, r.stderr
+
+    def test_every_figure_is_written_and_not_empty(self):
+        out = os.path.join(self.dir, "figs")
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts/plot_ascent"), "--out", out, self.csv + ":sim",
+                            self.csv + ":again"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        mod = load_script("plot_ascent")
+        for name in mod.FIGURES:
+            p = os.path.join(out, name + ".png")
+            self.assertTrue(os.path.isfile(p), p)
+            self.assertGreater(os.path.getsize(p), 1000, p)
+
+    def test_missing_or_malformed_files_fail_with_a_message(self):
+        bad = os.path.join(self.dir, "bad.csv")
+        with open(bad, "w") as f:
+            f.write("time_s,speed_mps\n0,1\n")
+        for path in ("/nonexistent.csv", bad):
+            r = subprocess.run([PY, os.path.join(ROOT, "scripts/plot_ascent"), "--out", self.dir, path],
+                               capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("error", r.stderr)
+
+
+class ReproducePaper(unittest.TestCase):
+    def test_table_matches_the_csvs_it_read(self):
+        mod = load_script("reproduce_paper")
+        figs = os.path.join(ROOT, "docs/figures")
+        summaries = {}
+        for name in ("case1", "case2"):
+            with open(os.path.join(figs, name + ".json")) as f:
+                summaries[name] = json.load(f)
+        text = mod.table(summaries)
+        for name, d in summaries.items():
+            cols = {}
+            with open(os.path.join(figs, name + ".csv")) as f:
+                header = f.readline().strip().split(",")
+                rows = [list(map(float, l.split(","))) for l in f if l.strip()]
+            for i, h in enumerate(header):
+                cols[h] = [r[i] for r in rows]
+            row = next(l for l in text.splitlines() if l.startswith(f"| {name} |")).split("|")
+            self.assertAlmostEqual(float(row[3]), cols["time_s"][-1] / 3600.0, places=3)
+            north = [float(v) for v in row[8].split("..")]
+            east = [float(v) for v in row[9].split("..")]
+            self.assertAlmostEqual(north[0], min(cols["north_m"]) / 1e3, places=1)
+            self.assertAlmostEqual(north[1], max(cols["north_m"]) / 1e3, places=1)
+            self.assertAlmostEqual(east[0], min(cols["east_m"]) / 1e3, places=1)
+            self.assertAlmostEqual(east[1], max(cols["east_m"]) / 1e3, places=1)
+
+
+def main():
+    xml_path = None
+    if "--xml" in sys.argv:
+        i = sys.argv.index("--xml")
+        xml_path = sys.argv[i + 1]
+        del sys.argv[i:i + 2]
+    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+    result = unittest.TextTestRunner(verbosity=2).run(suite)
+    if xml_path:
+        os.makedirs(os.path.dirname(xml_path), exist_ok=True)
+        root = ET.Element("testsuite", name="test_scripts", tests=str(result.testsRun),
+                          failures=str(len(result.failures)), errors=str(len(result.errors)))
+        bad = {t.id(): ("failure", m) for t, m in result.failures}
+        bad.update({t.id(): ("error", m) for t, m in result.errors})
+        for test in _all(suite):
+            case = ET.SubElement(root, "testcase", classname=test.id().rsplit(".", 1)[0], name=test.id().rsplit(".", 1)[1])
+            if test.id() in bad:
+                kind, msg = bad[test.id()]
+                ET.SubElement(case, kind, message=msg.splitlines()[-1]).text = msg
+        ET.ElementTree(root).write(xml_path)
+    return 0 if result.wasSuccessful() else 1
+
+
+def _all(suite):
+    for t in suite:
+        if isinstance(t, unittest.TestSuite):
+            yield from _all(t)
+        else:
+            yield t
+
+
+if __name__ == "__main__":
+    sys.exit(main())
