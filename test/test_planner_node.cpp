@@ -12,6 +12,7 @@
 #include "ascent_planner/PlanAscent.h"
 #include "ascent_planner/PlanTrajectory.h"
 #include "ascent_planner/ReferenceState.h"
+#include "ascent_planner/WindProfile.h"
 
 using ascent_planner::PlanAscent;
 
@@ -240,6 +241,35 @@ TEST(PlannerNode, ASecondRequestDuringASolveIsAnsweredBusy) {
   EXPECT_NE(second.message.find("busy"), std::string::npos);
   th.join();
   EXPECT_TRUE(first.success) << first.message;
+}
+
+TEST(PlannerNode, WindProfileTopicChangesTheNextPlanAndABadOneIsIgnored) {
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<ascent_planner::WindProfile>("/ascent_planner/wind_profile", 1, true);
+  ascent_planner::WindProfile good;
+  good.source = "test: a light breeze toward the east";
+  good.altitude = {0.0, 10000.0, 26000.0};
+  good.wind_east = {1.0, 1.5, 2.0};
+  good.wind_north = {0.0, 0.0, 0.0};
+  pub.publish(good);
+  ros::Duration(1.0).sleep();
+  // A bad profile (decreasing altitudes) must be rejected; the good one stays in effect.
+  ascent_planner::WindProfile bad = good;
+  bad.source = "test: broken";
+  bad.altitude = {0.0, 10000.0, 5000.0};
+  pub.publish(bad);
+  ros::Duration(1.0).sleep();
+  PlanAscent::Request req = request("case1");
+  req.wind = "current";
+  const PlanAscent::Response r = call(req);
+  ASSERT_FALSE(r.trajectory.wind_east.empty()) << r.message;
+  EXPECT_NEAR(r.trajectory.wind_east.front(), 1.0, 1e-9);
+  double lo = 1e9, hi = -1e9;
+  for (double w : r.trajectory.wind_east) lo = std::min(lo, w), hi = std::max(hi, w);
+  EXPECT_GE(lo, 1.0 - 1e-9);  // the breeze, monotone between its levels
+  EXPECT_LE(hi, 2.0 + 1e-9);
+  EXPECT_GT(hi, 1.4);  // it climbed into the stronger part of the profile
+  EXPECT_TRUE(r.success) << r.message;
 }
 
 int main(int argc, char** argv) {

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of the command line and the scripts (run by `make run_tests` through catkin).
 
-Writes JUnit XML to the path given with --xml, like gtest does, so catkin_test_results counts it.
+Writes JUnit XML to the path given as first argument, like gtest does, so catkin_test_results counts it.
 """
 import importlib.machinery
 import importlib.util
@@ -138,11 +138,11 @@ class ReproducePaper(unittest.TestCase):
 
 
 def main():
+    # Optional positional argument: where to write the JUnit XML (catkin's run_tests.py owns the
+    # dashed options of the command line).
     xml_path = None
-    if "--xml" in sys.argv:
-        i = sys.argv.index("--xml")
-        xml_path = sys.argv[i + 1]
-        del sys.argv[i:i + 2]
+    if len(sys.argv) > 1 and sys.argv[1].endswith(".xml"):
+        xml_path = sys.argv.pop(1)
     suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
     result = unittest.TextTestRunner(verbosity=2).run(suite)
     if xml_path:
