@@ -98,8 +98,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Command line and scripts (plot_ascent, reproduce_paper), unittest with JUnit output.
   catkin_run_tests_target("pyunit" test_scripts "pyunit-test_scripts.xml"
-    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_scripts.py
-            ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_scripts.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_scripts.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_scripts.xml"
     DEPENDENCIES ascent_plan)
 
   # Integration tests with their own master (rostest).

@@ -74,17 +74,21 @@ TEST(PlannerNode, PlansCase1WithinThePapersTolerances) {
   EXPECT_LT(r.final_time, 5.0 * 3600.0);
 }
 
-TEST(PlannerNode, Case2GetsAClearAnswerAndAStampedPath) {
+TEST(PlannerNode, PlansCase2WithinThePapersTolerances) {
   PlanAscent::Request req = request("case2");
   req.max_solve_time = 60.0;
   const PlanAscent::Response r = call(req);
-  EXPECT_FALSE(r.message.empty());
   EXPECT_EQ(r.path.header.frame_id, "map");
   EXPECT_FALSE(r.path.header.stamp.isZero());
-  if (r.success)
-    expectAtTarget(r);
-  else
-    EXPECT_NE(r.status, PlanAscent::Response::STATUS_SUCCESS);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.status, PlanAscent::Response::STATUS_SUCCESS);
+  expectAtTarget(r);
+  EXPECT_LE(r.max_violation, 1e-6);
+  // The jet stream carries it east (ENU x) before it turns back (Sec. V).
+  double max_east = 0.0;
+  for (const auto& p : r.path.poses) max_east = std::max(max_east, p.pose.position.x);
+  EXPECT_GT(max_east, 50000.0);
+  EXPECT_LE(max_east, 185000.0);
 }
 
 struct BadRequest {

@@ -144,6 +144,7 @@ def main():
     if len(sys.argv) > 1 and sys.argv[1].endswith(".xml"):
         xml_path = sys.argv.pop(1)
     suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+    tests = list(_all(suite))  # the suite forgets its tests once run
     result = unittest.TextTestRunner(verbosity=2).run(suite)
     if xml_path:
         os.makedirs(os.path.dirname(xml_path), exist_ok=True)
@@ -151,7 +152,7 @@ def main():
                           failures=str(len(result.failures)), errors=str(len(result.errors)))
         bad = {t.id(): ("failure", m) for t, m in result.failures}
         bad.update({t.id(): ("error", m) for t, m in result.errors})
-        for test in _all(suite):
+        for test in tests:
             case = ET.SubElement(root, "testcase", classname=test.id().rsplit(".", 1)[0], name=test.id().rsplit(".", 1)[1])
             if test.id() in bad:
                 kind, msg = bad[test.id()]

@@ -20,6 +20,15 @@ const ScenarioSet& scenarios() {
 AirshipDynamics modelFor(const Scenario& s) {
   return AirshipDynamics(test::defaultConfig().model, makeWind(test::defaultConfig().wind, s.wind));
 }
+
+/// The paper's terminal tolerances (0.1 m, 0.1 deg) and every path constraint within 1e-6.
+void expectPapersTolerances(const VerificationReport& v) {
+  EXPECT_LE(v.terminal_position_error_m, 0.1);
+  EXPECT_LE(v.terminal_altitude_error_m, 0.1);
+  EXPECT_LE(v.terminal_gamma_error_deg, 0.1);
+  EXPECT_LE(v.terminal_heading_error_deg, 0.1);
+  EXPECT_LE(v.max_violation, 1e-6) << v.worst_constraint;
+}
 }  // namespace
 
 // The gradient of the objective and of every constraint matches finite differences at random
@@ -132,11 +141,7 @@ TEST(Planner, Case1ConvergesVerifiedAndRobustToFinerIntegration) {
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_TRUE(r.status == "FTOL_REACHED" || r.status == "XTOL_REACHED" || r.status == "SUCCESS") << r.status;
   const VerificationReport& v = r.verification;
-  EXPECT_LE(v.terminal_position_error_m, 0.1);
-  EXPECT_LE(v.terminal_altitude_error_m, 0.1);
-  EXPECT_LE(v.terminal_gamma_error_deg, 0.1);
-  EXPECT_LE(v.terminal_heading_error_deg, 0.1);
-  EXPECT_LE(v.max_violation, 1e-6) << v.worst_constraint;
+  expectPapersTolerances(v);
   EXPECT_GE(r.steps, 1000);
   // Re-check independently of the report: every step of the returned trajectory.
   for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
@@ -168,11 +173,7 @@ TEST(Planner, Case2ConvergesAndVerifies) {
   const PlanResult r = planAscent(m, sc, PlanOptions());
   ASSERT_TRUE(r.success) << r.message;
   const VerificationReport& v = r.verification;
-  EXPECT_LE(v.terminal_position_error_m, 0.1);
-  EXPECT_LE(v.terminal_altitude_error_m, 0.1);
-  EXPECT_LE(v.terminal_gamma_error_deg, 0.1);
-  EXPECT_LE(v.terminal_heading_error_deg, 0.1);
-  EXPECT_LE(v.max_violation, 1e-6) << v.worst_constraint;
+  expectPapersTolerances(v);
   EXPECT_LE(v.max_east_m, 185000.0);
   // Sec. V: the jet stream carries the airship far east before it can turn back.
   EXPECT_GT(v.max_east_m, 50000.0);

@@ -91,6 +91,17 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
   res.scenario = scenario;
   SlsqpSolver default_solver;
   if (!solver) solver = &default_solver;
+  // Records a transcription's solution z as the plan's schedule, times, cost and optimality.
+  auto record = [&](ShootingTranscription& nlp, const Eigen::VectorXd& z) {
+    res.nodes = nlp.nodes();
+    res.steps = nlp.totalSteps();
+    res.schedule = nlp.schedule(z);
+    res.final_time_s = nlp.finalTime(z);
+    res.energy = nlp.energy(z);
+    res.cost = scenario.xi * res.final_time_s + scenario.eta * res.energy;
+    res.kkt_residual = checkOptimality(nlp, z).stationarity;
+    res.first_order_optimal = res.kkt_residual <= opt.kkt_tolerance;
+  };
   try {
     if (opt.nodes < 2) throw std::invalid_argument("nodes must be at least 2 (got " + std::to_string(opt.nodes) + ")");
     std::vector<int> grid;
@@ -224,27 +235,9 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
                             nlp.finalTime(sr.z), sr.solve_time_s});
       guess = nlp.schedule(sr.z);
       guess_states = nlp.trajectory(sr.z);
-      if (g + 1 == grid.size()) {
-        res.nodes = to.nodes;
-        res.steps = nlp.totalSteps();
-        res.schedule = guess;
-        res.final_time_s = nlp.finalTime(sr.z);
-        res.energy = nlp.energy(sr.z);
-        res.cost = scenario.xi * res.final_time_s + scenario.eta * res.energy;
-        res.kkt_residual = checkOptimality(nlp, sr.z).stationarity;
-        res.first_order_optimal = res.kkt_residual <= opt.kkt_tolerance;
-      }
-      if (sr.status == "FORCED_STOP" || sr.status == "MAXTIME_REACHED" || sr.status == "FAILURE") {
-        if (g + 1 < grid.size()) {  // report the stage that stopped
-          res.nodes = to.nodes;
-          res.steps = nlp.totalSteps();
-          res.schedule = guess;
-          res.final_time_s = nlp.finalTime(sr.z);
-          res.energy = nlp.energy(sr.z);
-          res.cost = scenario.xi * res.final_time_s + scenario.eta * res.energy;
-        }
-        break;
-      }
+      const bool stopped = sr.status == "FORCED_STOP" || sr.status == "MAXTIME_REACHED" || sr.status == "FAILURE";
+      if (g + 1 == grid.size() || stopped) record(nlp, sr.z);  // the final stage, or the one that stopped
+      if (stopped) break;
     }
     res.status = sr.status;
     res.verification = verifyPlan(model, scenario, res.schedule, res.steps, opt.tolerances);
@@ -264,10 +257,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
         const ControlSchedule polished = single.schedule(pr.z);
         VerificationReport v = verifyPlan(model, scenario, polished, single.totalSteps(), opt.tolerances);
         if (v.ok()) {
-          res.schedule = polished;
-          res.final_time_s = single.finalTime(pr.z);
-          res.energy = single.energy(pr.z);
-          res.cost = scenario.xi * res.final_time_s + scenario.eta * res.energy;
+          record(single, pr.z);
           res.verification = std::move(v);
           res.stages.push_back(
               {res.nodes, "SINGLE_SHOOTING_POLISH", pr.iterations, pr.iterations, res.final_time_s, 0.0});
