@@ -119,6 +119,7 @@ struct SolveOptions {
   double max_time_s = 60.0;
   bool quiet = false;
   bool hold_wind = false;
+  std::vector<int> continuation;
 };
 
 void addSolveOptions(CLI::App* sub, SolveOptions& s) {
@@ -128,6 +129,9 @@ void addSolveOptions(CLI::App* sub, SolveOptions& s) {
   sub->add_option("--steps", s.steps, "RK4 steps of the trajectory, at least (default 1000)");
   sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default 60)");
   sub->add_flag("--quiet", s.quiet, "no progress on stderr");
+  sub->add_option("--continuation", s.continuation,
+                  "coarser grids solved first, each warm-starting the next (e.g. --continuation 41 for --nodes 81)")
+      ->delimiter(',');
   sub->add_flag("--hold-wind", s.hold_wind, "allow a wind profile that stops below the target (hold its last value)");
 }
 
@@ -147,6 +151,7 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   po.nodes = s.nodes;
   po.min_total_steps = s.steps;
   po.max_time_s = s.max_time_s;
+  po.continuation_nodes = s.continuation;
   if (!s.quiet) po.on_iteration = cli::progressPrinter(std::cerr);
   const PlanResult r = planAscent(model, scenario, po);
   if (!s.csv.empty() && !r.trajectory.empty()) writeTrajectoryCsv(s.csv, model, r.trajectory);
