@@ -7,13 +7,6 @@
 
 namespace ascent_planner {
 
-double maxViolation(const NlpEvaluation& e) {
-  double v = 0.0;
-  if (e.equalities.size()) v = e.equalities.cwiseAbs().maxCoeff();
-  if (e.inequalities.size()) v = std::max(v, e.inequalities.maxCoeff());
-  return v;
-}
-
 PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double tol, int max_it) {
   PolishResult r;
   r.z = z0;

@@ -43,10 +43,7 @@ struct Context {
         info.iteration = iterations;
         info.evaluations = evaluations;
         info.objective = eval.objective;
-        double v = 0.0;
-        if (eval.equalities.size()) v = eval.equalities.cwiseAbs().maxCoeff();
-        if (eval.inequalities.size()) v = std::max(v, eval.inequalities.maxCoeff());
-        info.max_violation = v;
+        info.max_violation = maxViolation(eval);
         info.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (!options->on_iteration(info)) nlopt_force_stop(opt);
       }

@@ -1,5 +1,7 @@
 #include "ascent_planner/io/trajectory_csv.h"
 
+#include "csv_util.h"
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -34,19 +36,7 @@ void writeTrajectoryCsv(const std::string& path, const AirshipDynamics& model, c
   if (!f) throw InputFileError(path + ": write failed");
 }
 
-namespace {
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string field;
-  while (std::getline(ss, field, ',')) {
-    const auto b = field.find_first_not_of(" \t\r"), e = field.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? "" : field.substr(b, e - b + 1));
-  }
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-}  // namespace
+using detail::splitCsv;
 
 ControlSchedule readControlScheduleCsv(const std::string& path) {
   std::ifstream f(path);

@@ -6,6 +6,7 @@
 
 #include "ascent_planner/common/types.h"
 #include "ascent_planner/io/trajectory_csv.h"
+#include "csv_util.h"
 
 namespace ascent_planner {
 
@@ -161,22 +162,10 @@ LoadedWindProfile parseCsvProfile(const std::string& text, const std::string& so
   std::string line;
   int n = 0;
   std::vector<std::string> header;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> out;
-    std::stringstream ss(l);
-    std::string f;
-    while (std::getline(ss, f, ',')) out.push_back(f);
-    if (!l.empty() && l.back() == ',') out.push_back("");
-    return out;
-  };
   while (std::getline(in, line)) {
     ++n;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    header = split(line);
-    for (auto& h : header) {
-      const auto b = h.find_first_not_of(" \t\r"), e = h.find_last_not_of(" \t\r");
-      h = b == std::string::npos ? "" : h.substr(b, e - b + 1);
-    }
+    header = detail::splitCsv(line);
     break;
   }
   if (header.empty()) fail(source, 0, "empty file (expected header altitude_m,wind_east_mps,wind_north_mps)");
@@ -192,7 +181,7 @@ LoadedWindProfile parseCsvProfile(const std::string& text, const std::string& so
   while (std::getline(in, line)) {
     ++n;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = detail::splitCsv(line);
     if (f.size() != header.size())
       fail(source, n, "expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()));
     double h, e, no, t = NAN, pr = NAN;

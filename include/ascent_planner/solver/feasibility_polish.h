@@ -25,7 +25,4 @@ struct PolishResult {
 PolishResult polishFeasibility(NlpProblem& problem, const Eigen::VectorXd& z0, double tolerance = 1e-10,
                                int max_iterations = 30);
 
-/// max(|c_E|, max(c_I, 0)) of an evaluation.
-double maxViolation(const NlpEvaluation& e);
-
 }  // namespace ascent_planner

@@ -3,6 +3,8 @@
 ///        (Eqs. 21-22), independent of any solver library.
 #pragma once
 
+#include <algorithm>
+
 #include <Eigen/Core>
 
 namespace ascent_planner {
@@ -17,6 +19,14 @@ struct NlpEvaluation {
   Eigen::MatrixXd inequality_jacobian;
   bool has_gradients = false;
 };
+
+/// max(|c_E|, max(c_I, 0)): the largest constraint violation of an evaluation.
+inline double maxViolation(const NlpEvaluation& e) {
+  double v = 0.0;
+  if (e.equalities.size()) v = e.equalities.cwiseAbs().maxCoeff();
+  if (e.inequalities.size()) v = std::max(v, e.inequalities.maxCoeff());
+  return v;
+}
 
 class NlpProblem {
  public:
