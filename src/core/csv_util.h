@@ -1,6 +1,8 @@
 // Internal helper (not installed): the CSV splitting shared by the trajectory and profile readers.
 #pragma once
 
+#include <cmath>
+#include <exception>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +22,18 @@ inline std::vector<std::string> splitCsv(const std::string& line) {
   }
   if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
+}
+
+/// Parses the whole of `s` as a finite number; false for blanks, text, trailing characters or
+/// infinities (the caller names the file, line and column).
+inline bool parseNumber(const std::string& s, double& v) {
+  std::size_t used = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == s.size() && std::isfinite(v);
 }
 
 }  // namespace detail

@@ -61,13 +61,11 @@ WindSample JetStreamWind::at(double h) const {
   double e1, e2, n1, n2;
   poly(p_.east, s.east_mps, e1, e2);
   poly(p_.north, s.north_mps, n1, n2);
-  s.east_mps *= p_.scale;
-  s.north_mps *= p_.scale;
   if (!outside) {
-    s.deast_dh = p_.scale * e1 * inv;
-    s.dnorth_dh = p_.scale * n1 * inv;
-    s.d2east_dh2 = p_.scale * e2 * inv * inv;
-    s.d2north_dh2 = p_.scale * n2 * inv * inv;
+    s.deast_dh = e1 * inv;
+    s.dnorth_dh = n1 * inv;
+    s.d2east_dh2 = e2 * inv * inv;
+    s.d2north_dh2 = n2 * inv * inv;
   }
   return s;
 }

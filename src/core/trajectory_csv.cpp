@@ -68,13 +68,7 @@ ControlSchedule readControlScheduleCsv(const std::string& path) {
     double v[4];
     for (int i = 0; i < 4; ++i) {
       const std::string& s = fields[col[names[i]]];
-      std::size_t used = 0;
-      try {
-        v[i] = std::stod(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != s.size() || !std::isfinite(v[i]))
+      if (!detail::parseNumber(s, v[i]))
         throw InputFileError(path + ":" + std::to_string(line_no) + ": column '" + names[i] + "' is not a number: '" +
                              s + "'");
     }

@@ -23,14 +23,7 @@ bool number(const std::string& field, double& v, const std::string& source, int 
   const auto b = field.find_first_not_of(" \t\r"), e = field.find_last_not_of(" \t\r");
   if (b == std::string::npos) return false;
   const std::string s = field.substr(b, e - b + 1);
-  std::size_t used = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || !std::isfinite(v))
-    fail(source, line, std::string("column ") + column + " is not a number: '" + s + "'");
+  if (!detail::parseNumber(s, v)) fail(source, line, std::string("column ") + column + " is not a number: '" + s + "'");
   return true;
 }
 

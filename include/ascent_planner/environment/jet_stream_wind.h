@@ -16,7 +16,6 @@ struct JetStreamParameters {
   double valid_max_m = 26000.0;
   std::array<double, 8> east = {42.6254, -4.4017, -73.9562, 6.3696, 50.2420, -9.1512, -12.5587, 3.770};
   std::array<double, 8> north = {4.5189, -3.3630, -7.6892, 17.7469, 12.8161, -16.180, -4.8683, 4.5571};
-  double scale = 1.0;  ///< multiplies both components (1 = the paper's wind; used for continuation)
 };
 
 /// w_E(h_bar), w_N(h_bar) of Eq. 16 with h_bar = (h - mu_d)/sigma_d, held constant (zero slope)
