@@ -7,6 +7,8 @@
   <arg name="reference_rate" default="10.0"/>
   <arg name="nodes" default="41"/>
   <arg name="steps" default="1000"/>
+  <!-- the converged plan is polished and returned on refine x steps RK4 steps (1: off) -->
+  <arg name="refine" default="8"/>
   <arg name="max_solve_time" default="60.0"/>
   <arg name="output" default="screen"/>
 
@@ -18,6 +20,7 @@
     <param name="reference_rate" value="$(arg reference_rate)"/>
     <param name="nodes" value="$(arg nodes)"/>
     <param name="steps" value="$(arg steps)"/>
+    <param name="refine" value="$(arg refine)"/>
     <param name="max_solve_time" value="$(arg max_solve_time)"/>
   </node>
 </launch>

@@ -130,6 +130,40 @@ TEST(FeasibilityPolish, RestoresFeasibilityOfALinearisedSystem) {
   EXPECT_LE(r.z(1), 0.2 + 1e-12);
 }
 
+// The polish's least-norm step respects the box: a variable the step would push past its bound is
+// fixed there and the others take up the rest, and an inequality near its bound may move inward.
+TEST(FeasibilityPolish, FixesVariablesAtTheirBoundsAndLetsInactiveRowsMoveInward) {
+  // c(z) = z0 + z1 - 3 = 0, g(z) = z1 - z0 <= 0 (starts 1e-12 from its bound), box [0, 2]^2.
+  struct Toy : NlpProblem {
+    int numVariables() const override { return 2; }
+    int numEqualities() const override { return 1; }
+    int numInequalities() const override { return 1; }
+    Eigen::VectorXd lowerBounds() const override { return Eigen::Vector2d(0, 0); }
+    Eigen::VectorXd upperBounds() const override { return Eigen::Vector2d(2, 2); }
+    void evaluate(const Eigen::VectorXd& z, bool grad, NlpEvaluation& e) override {
+      e.objective = 0.0;
+      e.equalities = Eigen::VectorXd::Constant(1, z(0) + z(1) - 3);
+      e.inequalities = Eigen::VectorXd::Constant(1, z(1) - z(0));
+      e.has_gradients = grad;
+      if (grad) {
+        e.gradient = Eigen::Vector2d::Zero();
+        e.equality_jacobian = Eigen::RowVector2d(1, 1);
+        e.inequality_jacobian = Eigen::RowVector2d(-1, 1);
+      }
+    }
+  } toy;
+  const PolishResult r = polishFeasibility(toy, Eigen::Vector2d(1.0, 1.0 - 1e-12), 1e-12);
+  ASSERT_TRUE(r.converged);
+  // Least norm from (1, 1): (1.5, 1.5) is on the inequality's bound, so it is feasible.
+  EXPECT_NEAR(r.z(0) + r.z(1), 3.0, 1e-12);
+  EXPECT_LE(r.z(1) - r.z(0), 1e-12);
+  // From (1.95, 0.0): the least-norm step (+0.525, +0.525) leaves the box; z0 stops at 2.
+  const PolishResult b = polishFeasibility(toy, Eigen::Vector2d(1.95, 0.0), 1e-12);
+  ASSERT_TRUE(b.converged);
+  EXPECT_NEAR(b.z(0), 2.0, 1e-12);
+  EXPECT_NEAR(b.z(1), 1.0, 1e-12);
+}
+
 // End-to-end: the paper's case 1 from a cold start. Converged status, the paper's terminal
 // tolerances, every path constraint at every step, and the controls re-integrated with 4x finer
 // steps still reach the target within 50 m.
@@ -179,6 +213,21 @@ TEST(Planner, Case2ConvergesAndVerifies) {
   EXPECT_GT(v.max_east_m, 50000.0);
   // The jet stream costs time: slower than case 1's 4.41 h.
   EXPECT_GT(r.final_time_s / 3600.0, 4.6);
+  // Returned on the refined grid, and every step inside the airspace and the ceiling.
+  EXPECT_GE(r.steps, 1000);
+  EXPECT_EQ(r.steps, static_cast<int>(r.trajectory.size()) - 1);
+  for (const State& x : r.trajectory.states) {
+    ASSERT_GE(x(kAltitude), -1e-6);
+    ASSERT_LE(x(kAltitude), 24000.0 + 1e-6);
+    ASSERT_LE(std::abs(x(kSpeed) * std::sin(x(kGamma))), 8.0 + 1e-6);
+    ASSERT_LE(std::abs(x(kGamma)), deg2rad(10.0) + 1e-6);
+  }
+  // Open-loop unstable through the jet, yet the controls re-integrated with 4x finer steps still
+  // reach the target within 50 m: the trajectory is the controls' flow, not an artefact of the step.
+  const VerificationReport fine = verifyPlan(m, sc, r.schedule, 4 * r.steps);
+  const State& xf = fine.trajectory.states.back();
+  EXPECT_LE(std::hypot(xf(kNorth), xf(kEast)), 50.0);
+  EXPECT_LE(std::abs(xf(kAltitude) - 20000.0), 50.0);
 }
 
 // Whatever the scenario, success is only ever reported for a verified trajectory.

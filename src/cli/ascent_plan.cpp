@@ -116,6 +116,7 @@ struct SolveOptions {
   std::string csv;
   int nodes = 41;
   int steps = 1000;
+  int refine = 8;
   double max_time_s = 60.0;
   bool quiet = false;
   bool hold_wind = false;
@@ -126,7 +127,10 @@ void addSolveOptions(CLI::App* sub, SolveOptions& s) {
   sub->add_option("--scenarios", s.scenarios, "scenario YAML (default: the package's config/scenarios.yaml)")
       ->check(CLI::ExistingFile);
   sub->add_option("--nodes", s.nodes, "control nodes of the final grid (default 41)");
-  sub->add_option("--steps", s.steps, "RK4 steps of the trajectory, at least (default 1000)");
+  sub->add_option("--steps", s.steps, "RK4 steps of the optimization, at least (default 1000)");
+  sub->add_option("--refine", s.refine,
+                  "the converged plan is polished and returned on this many times more steps (default 8; 1: off)")
+      ->check(CLI::Range(1, 64));
   sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default 60)");
   sub->add_flag("--quiet", s.quiet, "no progress on stderr");
   sub->add_option("--continuation", s.continuation,
@@ -150,6 +154,7 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   PlanOptions po;
   po.nodes = s.nodes;
   po.min_total_steps = s.steps;
+  po.refine_steps_factor = s.refine;
   po.max_time_s = s.max_time_s;
   po.continuation_nodes = s.continuation;
   if (!s.quiet) po.on_iteration = cli::progressPrinter(std::cerr);
@@ -194,6 +199,7 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
     PlanOptions po;
     po.nodes = s.nodes;
     po.min_total_steps = s.steps;
+    po.refine_steps_factor = s.refine;
     po.max_time_s = s.max_time_s;
     Row row{name, {}, {}};
     for (int k = 0; k < repeat; ++k) {  // cold start every time

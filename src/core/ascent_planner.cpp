@@ -91,14 +91,17 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
   res.scenario = scenario;
   SlsqpSolver default_solver;
   if (!solver) solver = &default_solver;
-  // Records a transcription's solution z as the plan's schedule, times, cost and optimality.
-  auto record = [&](ShootingTranscription& nlp, const Eigen::VectorXd& z) {
+  // Records a transcription's solution z as the plan's schedule, times, cost and optimality. A
+  // polish (feasibility only, on a finer grid or in single shooting) keeps the first-order
+  // residual of the NLP that SLSQP solved.
+  auto record = [&](ShootingTranscription& nlp, const Eigen::VectorXd& z, bool polish_only = false) {
     res.nodes = nlp.nodes();
     res.steps = nlp.totalSteps();
     res.schedule = nlp.schedule(z);
     res.final_time_s = nlp.finalTime(z);
     res.energy = nlp.energy(z);
     res.cost = scenario.xi * res.final_time_s + scenario.eta * res.energy;
+    if (polish_only) return;
     res.kkt_residual = checkOptimality(nlp, z).stationarity;
     res.first_order_optimal = res.kkt_residual <= opt.kkt_tolerance;
   };
@@ -130,6 +133,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
         step.eta = eta_k;
         o.warm_start = warm;
         o.max_time_s = opt.max_time_s - elapsed;
+        // Only the plan that is returned is refined (the rungs hand on their controls only).
+        o.refine_steps_factor = have_done && eta_k >= scenario.eta ? opt.refine_steps_factor : 1;
         PlanResult pre = planAscent(model, step, o, solver);
         res.iterations += pre.iterations;
         res.evaluations += pre.evaluations;
@@ -240,6 +245,32 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
       if (stopped) break;
     }
     res.status = sr.status;
+    // Refinement: the same controls and t_f on a grid of refine_steps_factor times more RK4 steps,
+    // polished back onto the constraints there. Through the jet stream the 1000-step RK4 solution
+    // and the exact flow of the same controls drift apart by hundreds of metres (open-loop
+    // instability amplifies the discretization error); the finer trajectory is what any accurate
+    // re-simulation of the returned controls reproduces.
+    if (opt.refine_steps_factor > 1 && res.nodes == opt.nodes && sr.z.allFinite() && sr.solver_converged) {
+      TranscriptionOptions to;
+      to.nodes = res.nodes;
+      to.min_total_steps = opt.refine_steps_factor * opt.min_total_steps;
+      to.segments = opt.segments;
+      ShootingTranscription fine(model, scenario, to);
+      const auto t_refine = std::chrono::steady_clock::now();
+      const auto since = [](std::chrono::steady_clock::time_point t) {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+      };
+      try {
+        const Eigen::VectorXd zf = fine.encode(res.schedule.controls(), res.final_time_s, &guess_states);
+        const PolishResult pr = polishFeasibility(fine, zf, opt.polish_tolerance);
+        const bool ok = pr.final_violation <= 10.0 * opt.polish_tolerance;
+        if (ok) record(fine, pr.z, true);
+        res.stages.push_back({res.nodes, ok ? "REFINED" : "REFINE_FAILED", pr.iterations, pr.iterations,
+                              fine.finalTime(pr.z), since(t_refine)});
+      } catch (const std::exception&) {
+        res.stages.push_back({res.nodes, "REFINE_FAILED", 0, 0, res.final_time_s, since(t_refine)});
+      }
+    }
     res.verification = verifyPlan(model, scenario, res.schedule, res.steps, opt.tolerances);
     // The returned trajectory is the single RK4 integration of the returned controls from x0. In
     // the jet stream that replay is sensitive (climbing into a growing headwind is open-loop
@@ -248,7 +279,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     if (!res.verification.ok() && res.nodes == opt.nodes && sr.z.allFinite()) {
       TranscriptionOptions to;
       to.nodes = res.nodes;
-      to.min_total_steps = opt.min_total_steps;
+      to.min_total_steps = res.steps;
       to.segments = 1;
       ShootingTranscription single(model, scenario, to);
       const Eigen::VectorXd zs = single.encode(res.schedule.controls(), res.final_time_s);
@@ -257,7 +288,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
         const ControlSchedule polished = single.schedule(pr.z);
         VerificationReport v = verifyPlan(model, scenario, polished, single.totalSteps(), opt.tolerances);
         if (v.ok()) {
-          record(single, pr.z);
+          record(single, pr.z, true);
           res.verification = std::move(v);
           res.stages.push_back(
               {res.nodes, "SINGLE_SHOOTING_POLISH", pr.iterations, pr.iterations, res.final_time_s, 0.0});

@@ -14,8 +14,8 @@ namespace ascent_planner {
 namespace {
 
 struct Context {
-  NlpProblem* problem;
-  const SolverOptions* options;
+  NlpProblem* problem = nullptr;
+  const SolverOptions* options = nullptr;
   NlpEvaluation eval;
   Eigen::VectorXd z_cached;
   bool valid = false;
@@ -23,6 +23,9 @@ struct Context {
   std::chrono::steady_clock::time_point start;
   std::string error;
   nlopt_opt opt = nullptr;
+  /// The last major iterate (an evaluation with gradients) and its scaled violation.
+  Eigen::VectorXd z_last;
+  double f_last = HUGE_VAL, v_last = HUGE_VAL;
 
   /// Evaluates at z unless the cache already holds it (with gradients when needed). NLopt asks
   /// for the objective first, then each constraint block at the same point.
@@ -37,6 +40,11 @@ struct Context {
       if (is_objective) {
         ++evaluations;
         if (need_grad) ++iterations;
+      }
+      if (need_grad) {
+        z_last = z_cached;
+        f_last = eval.objective;
+        v_last = maxViolation(eval);
       }
       if (need_grad && is_objective && options->on_iteration) {
         IterationInfo info;
@@ -150,7 +158,10 @@ std::string statusMessage(nlopt_result r) {
 SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, const SolverOptions& options) {
   SolverResult out;
   const int n = problem.numVariables(), me = problem.numEqualities(), mi = problem.numInequalities();
-  Context ctx{&problem, &options, {}, {}, false, 0, 0, std::chrono::steady_clock::now(), {}, nullptr};
+  Context ctx;
+  ctx.problem = &problem;
+  ctx.options = &options;
+  ctx.start = std::chrono::steady_clock::now();
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
   ctx.opt = opt;
   const Eigen::VectorXd lb = problem.lowerBounds(), ub = problem.upperBounds();
@@ -173,6 +184,15 @@ SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   const char* nlopt_msg = nlopt_get_errmsg(opt);
   out.z = Eigen::Map<Eigen::VectorXd>(z.data(), n);
   out.objective = f;
+  // NLopt returns the best point it counts feasible. Started from a feasible point (a warm start,
+  // a polished restart) that is the start itself whenever no later iterate meets the tight
+  // tolerances, however far SQP went. The final SQP iterate is returned instead when it is within
+  // acceptable_violation (the planner's polish closes that gap) and no worse than NLopt's pick.
+  if (ctx.z_last.size() == n && std::isfinite(ctx.f_last) && ctx.v_last <= options.acceptable_violation &&
+      !(ctx.f_last > f)) {
+    out.z = ctx.z_last;
+    out.objective = ctx.f_last;
+  }
   out.code = static_cast<int>(r);
   out.status = statusName(r);
   out.message = statusMessage(r);

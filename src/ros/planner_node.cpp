@@ -26,6 +26,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   reference_rate_hz_ = pnh_.param("reference_rate", 10.0);
   default_nodes_ = pnh_.param("nodes", 41);
   default_steps_ = pnh_.param("steps", 1000);
+  refine_steps_factor_ = std::max(1, pnh_.param("refine", 8));
   default_max_time_s_ = pnh_.param("max_solve_time", 60.0);
   if (!(reference_rate_hz_ > 0.0)) throw std::invalid_argument("~reference_rate must be positive");
   base_model_ = std::make_shared<AirshipDynamics>(config_.model, makeWind(config_.wind, config_.wind.default_model));
@@ -121,6 +122,7 @@ bool PlannerNode::plan(PlanAscent::Request& req, PlanAscent::Response& res) {
     scenario = scenarioFor(req);
     po.nodes = req.nodes == -1 ? default_nodes_ : req.nodes;
     po.min_total_steps = req.steps != 0 ? req.steps : default_steps_;
+    po.refine_steps_factor = refine_steps_factor_;
     po.max_time_s = req.max_solve_time != 0.0 ? req.max_solve_time : default_max_time_s_;
     if (po.nodes < 3 || po.nodes > 401)
       throw std::invalid_argument("nodes must be in [3, 401] or -1 for the node's default (got " +

@@ -22,6 +22,13 @@ struct PlanOptions {
   int nodes = 41;              ///< control nodes of the final grid
   int min_total_steps = 1000;  ///< RK4 steps of the returned trajectory, at least
   int segments = 10;           ///< multiple-shooting segments (1: single shooting)
+  /// The converged plan is re-polished on refine_steps_factor x min_total_steps RK4 steps and
+  /// returned on that grid (1: off). Measured on case 2: the 1000-step trajectory ends 2.9 km
+  /// from a 4x-finer replay of its own controls, refined at 4x it still ends 62 m off (the thrust
+  /// model's gamma clamp and the ISA layer joints make the flow only piecewise smooth, so RK4
+  /// converges below 4th order); at 8x the replay stays within metres (docs/RESULTS.md). It costs
+  /// a few evaluations on the fine grid.
+  int refine_steps_factor = 8;
   /// Largest scaled constraint violation the feasibility polish aims for after each SLSQP stage.
   double polish_tolerance = 1e-9;
   /// SLSQP restarts from the polished point while it is still infeasible (each within max_time_s).

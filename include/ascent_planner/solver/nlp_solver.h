@@ -33,6 +33,13 @@ struct SolverOptions {
   /// within these; the planner re-checks the trajectory itself in physical units).
   double equality_tolerance = 1e-7;
   double inequality_tolerance = 1e-9;
+  /// Largest scaled violation (maxViolation) at which a major iterate may be returned. NLopt
+  /// itself returns the best point within the tolerances above, which from a feasible start is the
+  /// start point however far SQP went (nlopt 2.7.1, slsqp.c): the wrapper returns the
+  /// lowest-objective iterate within this violation, else the least violated iterate, and the
+  /// planner's feasibility polish closes the remaining gap. 1e-4: 10 cm of terminal position,
+  /// 1e-4 rad of gamma, 1 m of segment continuity; the polish moves such a point by that much.
+  double acceptable_violation = 1e-4;
   int max_evaluations = 5000;
   double max_time_s = 60.0;
   /// Called after every major iteration; returning false stops the solve (status FORCED_STOP).
