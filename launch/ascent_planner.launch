@@ -9,7 +9,7 @@
   <arg name="steps" default="1000"/>
   <!-- the converged plan is polished and returned on refine x steps RK4 steps (1: off) -->
   <arg name="refine" default="8"/>
-  <arg name="max_solve_time" default="60.0"/>
+  <arg name="max_solve_time" default="180.0"/>
   <arg name="output" default="screen"/>
 
   <node pkg="ascent_planner" type="ascent_planner_node" name="ascent_planner" output="$(arg output)" required="true">

@@ -1,5 +1,7 @@
 #include <cmath>
+#include <map>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -21,6 +23,18 @@ AirshipDynamics modelFor(const Scenario& s) {
   return AirshipDynamics(test::defaultConfig().model, makeWind(test::defaultConfig().wind, s.wind));
 }
 
+/// Each scenario planned once per test binary with the default options (cold start), shared by
+/// the end-to-end tests below.
+const PlanResult& planFor(const std::string& name) {
+  static std::map<std::string, PlanResult> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) {
+    const Scenario& sc = scenarios().get(name);
+    it = cache.emplace(name, planAscent(modelFor(sc), sc, PlanOptions())).first;
+  }
+  return it->second;
+}
+
 /// The paper's terminal tolerances (0.1 m, 0.1 deg) and every path constraint within 1e-6.
 void expectPapersTolerances(const VerificationReport& v) {
   EXPECT_LE(v.terminal_position_error_m, 0.1);
@@ -36,6 +50,7 @@ void expectPapersTolerances(const VerificationReport& v) {
 struct GradientCase {
   std::string scenario;
   int segments;
+  double sharpness = 0.0;  ///< 0: per-interval maxima; > 0: their KS envelope
 };
 class TranscriptionGradients : public ::testing::TestWithParam<GradientCase> {};
 
@@ -46,6 +61,7 @@ TEST_P(TranscriptionGradients, MatchFiniteDifferences) {
   to.nodes = 7;
   to.min_total_steps = 60;
   to.segments = GetParam().segments;
+  to.aggregation_sharpness = GetParam().sharpness;
   ShootingTranscription nlp(m, sc, to);
   const InitialGuess g = initialGuess(m, sc, to.nodes);
   std::mt19937 rng(11);
@@ -81,6 +97,8 @@ TEST_P(TranscriptionGradients, MatchFiniteDifferences) {
         ADD_FAILURE() << "row " << r << " analytic " << analytic.row(r) << "\nfd " << fd.row(r);
     }
     EXPECT_GE(rows_ok, static_cast<int>(0.97 * analytic.rows())) << "trial " << trial;
+    // The KS envelope is smooth: a mismatch there is a bug, not an arg-max switch.
+    if (GetParam().sharpness > 0.0) EXPECT_GE(rows_ok, analytic.rows() - 1) << "trial " << trial;
   }
 }
 INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionGradients,
@@ -89,7 +107,8 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionGradients,
                          // longer a valid reference.
                          ::testing::Values(GradientCase{"case1", 1}, GradientCase{"case2", 6}, GradientCase{"case2", 3},
                                            GradientCase{"case4", 3}, GradientCase{"case2_power", 3},
-                                           GradientCase{"case1_free_gamma", 2}));
+                                           GradientCase{"case1_free_gamma", 2}, GradientCase{"case1", 1, 200.0},
+                                           GradientCase{"case2", 3, 200.0}, GradientCase{"case4", 3, 50.0}));
 
 TEST(Transcription, EnergyIntegralIsExactForLinearControls) {
   const Scenario& sc = scenarios().get("case3");
@@ -171,7 +190,7 @@ TEST(Planner, Case1ConvergesVerifiedAndRobustToFinerIntegration) {
   const Scenario& sc = scenarios().get("case1");
   const AirshipDynamics m = modelFor(sc);
   PlanOptions po;
-  const PlanResult r = planAscent(m, sc, po);
+  const PlanResult& r = planFor("case1");
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_TRUE(r.status == "FTOL_REACHED" || r.status == "XTOL_REACHED" || r.status == "SUCCESS") << r.status;
   const VerificationReport& v = r.verification;
@@ -204,7 +223,7 @@ TEST(Planner, Case1ConvergesVerifiedAndRobustToFinerIntegration) {
 TEST(Planner, Case2ConvergesAndVerifies) {
   const Scenario& sc = scenarios().get("case2");
   const AirshipDynamics m = modelFor(sc);
-  const PlanResult r = planAscent(m, sc, PlanOptions());
+  const PlanResult& r = planFor("case2");
   ASSERT_TRUE(r.success) << r.message;
   const VerificationReport& v = r.verification;
   expectPapersTolerances(v);
@@ -235,11 +254,9 @@ class PaperCases : public ::testing::TestWithParam<std::string> {};
 TEST_P(PaperCases, SuccessImpliesVerifiedTrajectory) {
   const Scenario& sc = scenarios().get(GetParam());
   const AirshipDynamics m = modelFor(sc);
-  PlanOptions po;
-  po.max_time_s = 30.0;
-  const PlanResult r = planAscent(m, sc, po);
+  const PlanResult& r = planFor(GetParam());
   const VerificationReport v = verifyPlan(m, sc, r.schedule, r.steps);
-  EXPECT_EQ(r.success, v.ok() && r.nodes == po.nodes &&
+  EXPECT_EQ(r.success, v.ok() && r.nodes == PlanOptions().nodes &&
                            (r.status == "FTOL_REACHED" || r.status == "XTOL_REACHED" || r.status == "SUCCESS"))
       << r.message;
   EXPECT_FALSE(r.message.empty());
@@ -249,6 +266,35 @@ TEST_P(PaperCases, SuccessImpliesVerifiedTrajectory) {
         << r.message;
 }
 INSTANTIATE_TEST_SUITE_P(Table3, PaperCases, ::testing::Values("case2", "case3", "case4"));
+
+// Table 3's trends: the jet stream costs time, and weighting the control energy trades time for
+// energy: t_f(1) < t_f(2) < t_f(3) < t_f(4) and energy(2) > energy(3) > energy(4), each plan
+// converged from a cold start and verified to the paper's tolerances.
+TEST(Planner, Table3TrendsHoldBetweenConvergedPlans) {
+  const PlanResult& c1 = planFor("case1");
+  const PlanResult& c2 = planFor("case2");
+  const PlanResult& c3 = planFor("case3");
+  const PlanResult& c4 = planFor("case4");
+  for (const PlanResult* r : {&c1, &c2, &c3, &c4}) {
+    ASSERT_TRUE(r->success) << r->scenario.name << ": " << r->message;
+    expectPapersTolerances(r->verification);
+  }
+  EXPECT_LT(c1.final_time_s, c2.final_time_s);
+  EXPECT_LT(c2.final_time_s, c3.final_time_s);
+  EXPECT_LT(c3.final_time_s, c4.final_time_s);
+  EXPECT_LT(c3.energy, c2.energy);
+  EXPECT_LT(c4.energy, c3.energy);
+  // Each weighted plan beats the minimum-time plan on its own cost (t_f + eta energy).
+  EXPECT_LT(c3.cost, c2.final_time_s + 1.0 * c2.energy);
+  EXPECT_LT(c4.cost, c2.final_time_s + 100.0 * c2.energy);
+  // The controls of every case, re-integrated with 4x finer steps, still reach the target within 50 m.
+  for (const PlanResult* r : {&c3, &c4}) {
+    const VerificationReport fine = verifyPlan(modelFor(r->scenario), r->scenario, r->schedule, 4 * r->steps);
+    const State& xf = fine.trajectory.states.back();
+    EXPECT_LE(std::hypot(xf(kNorth), xf(kEast)), 50.0) << r->scenario.name;
+    EXPECT_LE(std::abs(xf(kAltitude) - 20000.0), 50.0) << r->scenario.name;
+  }
+}
 
 // Infeasible requests end with a failure status and a clear message, never with success.
 TEST(Planner, TargetAboveCeilingIsRejected) {

@@ -116,8 +116,9 @@ struct SolveOptions {
   std::string csv;
   int nodes = 41;
   int steps = 1000;
-  int refine = 8;
-  double max_time_s = 60.0;
+  int refine = PlanOptions().refine_steps_factor;
+  double sharpness = PlanOptions().aggregation_sharpness;
+  double max_time_s = PlanOptions().max_time_s;
   bool quiet = false;
   bool hold_wind = false;
   std::vector<int> continuation;
@@ -128,10 +129,14 @@ void addSolveOptions(CLI::App* sub, SolveOptions& s) {
       ->check(CLI::ExistingFile);
   sub->add_option("--nodes", s.nodes, "control nodes of the final grid (default 41)");
   sub->add_option("--steps", s.steps, "RK4 steps of the optimization, at least (default 1000)");
+  sub->add_option("--sharpness", s.sharpness,
+                  "second phase on the smooth KS envelope of the path constraints with this sharpness (scaled units; "
+                  "default 200; 0: exact maxima only)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--refine", s.refine,
                   "the converged plan is polished and returned on this many times more steps (default 8; 1: off)")
       ->check(CLI::Range(1, 64));
-  sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default 60)");
+  sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default 180)");
   sub->add_flag("--quiet", s.quiet, "no progress on stderr");
   sub->add_option("--continuation", s.continuation,
                   "coarser grids solved first, each warm-starting the next (e.g. --continuation 41 for --nodes 81)")
@@ -155,6 +160,7 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   po.nodes = s.nodes;
   po.min_total_steps = s.steps;
   po.refine_steps_factor = s.refine;
+  po.aggregation_sharpness = s.sharpness;
   po.max_time_s = s.max_time_s;
   po.continuation_nodes = s.continuation;
   if (!s.quiet) po.on_iteration = cli::progressPrinter(std::cerr);
@@ -200,6 +206,8 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
     po.nodes = s.nodes;
     po.min_total_steps = s.steps;
     po.refine_steps_factor = s.refine;
+    po.aggregation_sharpness = s.sharpness;
+    po.aggregation_sharpness = s.sharpness;
     po.max_time_s = s.max_time_s;
     Row row{name, {}, {}};
     for (int k = 0; k < repeat; ++k) {  // cold start every time

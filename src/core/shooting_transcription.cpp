@@ -177,7 +177,10 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
 
   out.has_gradients = grad;
   const int m_agg = N * nc;
+  const double rho = opt_.aggregation_sharpness;
   out.inequalities.setConstant(numInequalities(), -std::numeric_limits<double>::infinity());
+  Eigen::VectorXd ks_sum;  // per aggregated row: sum_k exp(rho (g_k - running max))
+  if (rho > 0.0) ks_sum.setZero(m_agg);
   out.equalities.setZero(numEqualities());
   if (grad) {
     out.gradient.setZero(n);
@@ -243,16 +246,35 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
           const int row = own >= 0 ? m_agg + own : i * nc + c;
           const double scale = constraints_.scale(types[c]);
           const ConstraintValue g = constraints_.evaluate(types[c], x, ub, grad);
-          if (own >= 0 || g.value / scale > out.inequalities(row)) {
-            out.inequalities(row) = g.value / scale;
+          const double v = g.value / scale;
+          // d(g / scale)/dz, added to the row with weight w.
+          const auto add_gradient = [&](double w) {
+            out.inequality_jacobian.row(row) += (w / scale) * (g.dx * Sx);
+            if (g.du.squaredNorm() > 0.0) {
+              out.inequality_jacobian.row(row).segment<3>(3 * i) +=
+                  (w * (1 - sb) / scale) * g.du.cwiseProduct(cs.transpose());
+              out.inequality_jacobian.row(row).segment<3>(3 * (i + 1)) +=
+                  (w * sb / scale) * g.du.cwiseProduct(cs.transpose());
+            }
+          };
+          if (own < 0 && rho > 0.0) {  // KS envelope: running max, rescaled sum and weighted gradient
+            double& top = out.inequalities(row);
+            double w = 1.0;
+            if (v > top) {
+              const double r = std::isinf(top) ? 0.0 : std::exp(rho * (top - v));
+              ks_sum(row) *= r;
+              if (grad) out.inequality_jacobian.row(row) *= r;
+              top = v;
+            } else {
+              w = std::exp(rho * (v - top));
+            }
+            ks_sum(row) += w;
+            if (grad && w > 1e-14) add_gradient(w);
+          } else if (own >= 0 || v > out.inequalities(row)) {
+            out.inequalities(row) = v;
             if (grad) {
-              out.inequality_jacobian.row(row) = g.dx * Sx / scale;
-              if (g.du.squaredNorm() > 0.0) {
-                out.inequality_jacobian.row(row).segment<3>(3 * i) +=
-                    (1 - sb) * g.du.cwiseProduct(cs.transpose()) / scale;
-                out.inequality_jacobian.row(row).segment<3>(3 * (i + 1)) +=
-                    sb * g.du.cwiseProduct(cs.transpose()) / scale;
-              }
+              out.inequality_jacobian.row(row).setZero();
+              add_gradient(1.0);
             }
           }
         }
@@ -270,8 +292,14 @@ void ShootingTranscription::evaluate(const Eigen::VectorXd& z, bool grad, NlpEva
   }
 
   // An interval whose steps are all screened leaves its maximum empty: a constant, inactive row.
-  for (int r = 0; r < m_agg; ++r)
-    if (std::isinf(out.inequalities(r))) out.inequalities(r) = -1.0;
+  for (int r = 0; r < m_agg; ++r) {
+    if (std::isinf(out.inequalities(r))) {
+      out.inequalities(r) = -1.0;
+    } else if (rho > 0.0) {
+      out.inequalities(r) += std::log(ks_sum(r)) / rho;
+      if (grad) out.inequality_jacobian.row(r) /= ks_sum(r);
+    }
+  }
 
   // Terminal conditions (Eq. 25) on the last segment's end.
   const BoundaryConditions& bc = scenario_.boundary;

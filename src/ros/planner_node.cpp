@@ -27,7 +27,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   default_nodes_ = pnh_.param("nodes", 41);
   default_steps_ = pnh_.param("steps", 1000);
   refine_steps_factor_ = std::max(1, pnh_.param("refine", 8));
-  default_max_time_s_ = pnh_.param("max_solve_time", 60.0);
+  default_max_time_s_ = pnh_.param("max_solve_time", 180.0);
   if (!(reference_rate_hz_ > 0.0)) throw std::invalid_argument("~reference_rate must be positive");
   base_model_ = std::make_shared<AirshipDynamics>(config_.model, makeWind(config_.wind, config_.wind.default_model));
 

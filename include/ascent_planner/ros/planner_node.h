@@ -44,7 +44,7 @@ class PlannerNode {
   PlannerConfig config_;
   ScenarioSet scenarios_;
   std::string default_scenario_, frame_id_;
-  double reference_rate_hz_ = 10.0, default_max_time_s_ = 60.0;
+  double reference_rate_hz_ = 10.0, default_max_time_s_ = 180.0;
   int default_nodes_ = 41, default_steps_ = 1000;
   int refine_steps_factor_ = 8;  ///< PlanOptions::refine_steps_factor (param ~refine)
   std::shared_ptr<const AirshipDynamics> base_model_;

@@ -22,6 +22,13 @@ struct PlanOptions {
   int nodes = 41;              ///< control nodes of the final grid
   int min_total_steps = 1000;  ///< RK4 steps of the returned trajectory, at least
   int segments = 10;           ///< multiple-shooting segments (1: single shooting)
+  /// TranscriptionOptions::aggregation_sharpness of the second phase (0: no smooth phase). The
+  /// plan is first solved on the exact per-interval maxima, then, warm-started from that verified
+  /// plan, on their KS envelope; the better verified plan is returned. 200: case 2 goes from 5.75 h
+  /// (a stalled, non-stationary point) to 5.22 h at a KKT point, and cases 3-4 move off the
+  /// minimum-time plan (docs/RESULTS.md); 50 is so conservative on the ground and at the gamma
+  /// limit that case 1 ends in a 10.5 h local minimum.
+  double aggregation_sharpness = 200.0;
   /// The converged plan is re-polished on refine_steps_factor x min_total_steps RK4 steps and
   /// returned on that grid (1: off). Measured on case 2: the 1000-step trajectory ends 2.9 km
   /// from a 4x-finer replay of its own controls, refined at 4x it still ends 62 m off (the thrust
@@ -33,9 +40,9 @@ struct PlanOptions {
   double polish_tolerance = 1e-9;
   /// SLSQP restarts from the polished point while it is still infeasible (each within max_time_s).
   int max_restarts = 4;
-  /// With eta > 0, first solve the minimum-time problem (eta = 0) and start the full cost from it.
+  /// With eta > 0 and no warm start, solve the minimum-time problem (eta = 0) first and start the
+  /// requested cost from its verified plan.
   bool cost_continuation = true;
-  int max_continuation_rungs = 16;  ///< solves spent on that continuation at most
   /// First-order optimality residual (optimality_check.h) below which a verified point is taken
   /// as converged; above it SLSQP is restarted from the point. 0.05: case 1, a clean optimum,
   /// measures 0.01 (the per-interval maxima are not smooth, so the floor is not 0).
@@ -51,8 +58,9 @@ struct PlanOptions {
   /// Empty by default: measured, an 11-node first stage led case 1 into a 4.59 h local minimum
   /// and case 2 off its path (docs/RESULTS.md).
   std::vector<int> continuation_nodes;
-  double max_time_s = 60.0;  ///< wall-clock limit of the whole plan
-  SolverOptions solver;      ///< tolerances (documented in nlp_solver.h)
+  /// Wall-clock limit of the whole plan. 180 s: case 4 (three phases) takes ~70 s on a 2-core VM.
+  double max_time_s = 180.0;
+  SolverOptions solver;  ///< tolerances (documented in nlp_solver.h)
   VerificationTolerances tolerances;
   /// Optional warm start (e.g. the previous plan when replanning): node times from 0 and controls.
   std::optional<ControlSchedule> warm_start;

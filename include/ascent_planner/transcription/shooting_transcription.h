@@ -22,6 +22,13 @@ struct TranscriptionOptions {
   /// more segments cut the growth of sensitivities along a lightly damped 5-hour climb (see
   /// docs/RESULTS.md for the measurement behind the default).
   int segments = 10;
+  /// Aggregation of each path constraint over the steps of a control interval, in scaled units
+  /// (1 km of altitude, 10 m/s, 1 m/s of climb, 10 km of airspace, 0.1 rad of gamma). 0: the
+  /// maximum (exact, but its arg-max jumps between steps, a kink SLSQP's line search stalls on).
+  /// rho > 0: the Kreisselmeier-Steinhauser envelope KS = max + ln(sum_k exp(rho (g_k - max))) / rho,
+  /// smooth and never below the maximum (KS <= 0 implies every step feasible), at most
+  /// ln(steps) / rho above it: 200 gives <= 0.017 (0.1 deg of gamma, 17 m of altitude) for 25 steps.
+  double aggregation_sharpness = 0.0;
   double time_scale_s = 1e4;  ///< t_f is optimized as t_f / time_scale_s
   double min_final_time_s = 600.0;
   double max_final_time_s = 2.0e5;
@@ -32,8 +39,9 @@ struct TranscriptionOptions {
 /// state scales. Cost (Eq. 23) J = xi t_f + eta int 1/2 |u|^2 dt, exact for linear-in-time
 /// controls, over t_ref (xi + eta / 2). Equalities: continuity of each segment's end with the next start, then
 /// the terminal gamma, heading (wrapped to +-pi), north, east, altitude (Eq. 25; positions in km,
-/// angles in rad). Inequalities: each path constraint's maximum over the integration steps of
-/// each control interval (Eq. 26 at every step, aggregated per interval), over its scale.
+/// angles in rad). Inequalities: each path constraint's maximum (or its KS envelope) over the
+/// integration steps of each control interval (Eq. 26 at every step, aggregated per interval),
+/// over its scale.
 class ShootingTranscription final : public NlpProblem {
  public:
   ShootingTranscription(const AirshipDynamics& model, const Scenario& scenario, const TranscriptionOptions& options);
