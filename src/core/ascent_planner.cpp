@@ -242,15 +242,20 @@ void finishPlan(const AirshipDynamics& model, const Scenario& scenario, const Pl
     ShootingTranscription fine(model, scenario,
                                transcriptionOptions(res.nodes, refine * opt.min_total_steps, opt.segments, 0.0));
     try {
-      const Eigen::VectorXd zf = fine.encode(res.schedule.controls(), res.final_time_s, &s.states);
+      // Segment starts from the verified replay of these controls when there is one (the states the
+      // NLP saw predate a single-shooting polish), else from the NLP's own states.
+      const Trajectory& seed = res.verification.ok() && !res.trajectory.empty() ? res.trajectory : s.states;
+      const Eigen::VectorXd zf = fine.encode(res.schedule.controls(), res.final_time_s, &seed);
       const PolishResult pr = polishFeasibility(fine, zf, opt.polish_tolerance);
       const bool ok = pr.final_violation <= 10.0 * opt.polish_tolerance;
       if (ok) {
         record(res, scenario, opt, fine, pr.z, true);
         s.states = fine.trajectory(pr.z);
       }
-      res.stages.push_back({res.nodes, ok ? "REFINED" : "REFINE_FAILED", pr.iterations, pr.iterations,
-                            fine.finalTime(pr.z), secondsSince(t_refine)});
+      std::ostringstream st;
+      st << (ok ? "REFINED" : "REFINE_FAILED") << "(violation " << pr.final_violation << ")";
+      res.stages.push_back(
+          {res.nodes, st.str(), pr.iterations, pr.iterations, fine.finalTime(pr.z), secondsSince(t_refine)});
     } catch (const std::exception&) {
       res.stages.push_back({res.nodes, "REFINE_FAILED", 0, 0, res.final_time_s, secondsSince(t_refine)});
     }
@@ -352,7 +357,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     Solved chosen = best ? *best : last ? *last : *latest;  // phase 1 always runs
     if (best && opt.refine_steps_factor > 1) {
       Solved refined = chosen;
-      refined.res.stages.clear();
+      refined.res.stages.clear();  // its solve is already tallied: count only the refinement
+      refined.res.iterations = refined.res.evaluations = refined.res.gradient_evaluations = 0;
       finishPlan(model, scenario, opt, opt.refine_steps_factor, refined);
       tally(total, refined.res, "refine");
       if (refined.res.success) chosen = std::move(refined);
