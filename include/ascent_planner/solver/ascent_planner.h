@@ -20,12 +20,12 @@ namespace ascent_planner {
 
 struct PlanOptions {
   int nodes = 41;              ///< control nodes of the final grid
-  int min_total_steps = 1000;  ///< RK4 steps of the returned trajectory, at least
+  int min_total_steps = 1000;  ///< RK4 steps of the optimization, at least (see refine_steps_factor)
   int segments = 10;           ///< multiple-shooting segments (1: single shooting)
   /// TranscriptionOptions::aggregation_sharpness of the second phase (0: no smooth phase). The
   /// plan is first solved on the exact per-interval maxima, then, warm-started from that verified
-  /// plan, on their KS envelope; the better verified plan is returned. 200: case 2 goes from 5.75 h
-  /// (a stalled, non-stationary point) to 5.22 h at a KKT point, and cases 3-4 move off the
+  /// plan, on their KS envelope; the better verified plan is returned. 200: case 2 goes from 5.58 h
+  /// (a stalled, non-stationary point) to 5.24 h at a KKT point, and cases 3-4 move off the
   /// minimum-time plan (docs/RESULTS.md); 50 is so conservative on the ground and at the gamma
   /// limit that case 1 ends in a 10.5 h local minimum.
   double aggregation_sharpness = 200.0;
@@ -44,13 +44,14 @@ struct PlanOptions {
   /// requested cost from its verified plan.
   bool cost_continuation = true;
   /// First-order optimality residual (optimality_check.h) below which a verified point is taken
-  /// as converged; above it SLSQP is restarted from the point. 0.05: case 1, a clean optimum,
-  /// measures 0.01 (the per-interval maxima are not smooth, so the floor is not 0).
+  /// as a KKT point; above it the smooth phase runs (without one, SLSQP restarts from the point).
+  /// 0.05: case 1, a clean optimum, measures 0.026 on the exact maxima (they are not smooth, so the
+  /// floor is not 0).
   double kkt_tolerance = 0.05;
   /// Screening (ShootingTranscription::screen) before every SLSQP start, with this margin in
   /// scaled units (50 m of altitude, 0.005 rad of gamma, 500 m of airspace, 0.05 m/s of climb).
-  /// Off by default: measured on case 2 it finds a better plan (5.31 h against 5.67 h) but takes
-  /// ~50 s instead of ~8 s (docs/RESULTS.md).
+  /// Off by default: on case 2 it took the exact-maxima solve from 5.67 h to 5.31 h but in ~50 s
+  /// (first measurement); the smooth phase (aggregation_sharpness) now reaches 5.24 h without it.
   bool screen_constraints = false;
   double screen_margin = 0.05;
   int screen_max_count = 4000;  ///< individual path constraints at most
@@ -58,7 +59,7 @@ struct PlanOptions {
   /// Empty by default: measured, an 11-node first stage led case 1 into a 4.59 h local minimum
   /// and case 2 off its path (docs/RESULTS.md).
   std::vector<int> continuation_nodes;
-  /// Wall-clock limit of the whole plan. 180 s: case 4 (three phases) takes ~70 s on a 2-core VM.
+  /// Wall-clock limit of the whole plan. 180 s: case 4 (three phases) takes ~60-80 s on a 2-core VM.
   double max_time_s = 180.0;
   SolverOptions solver;  ///< tolerances (documented in nlp_solver.h)
   VerificationTolerances tolerances;

@@ -33,12 +33,12 @@ struct SolverOptions {
   /// within these; the planner re-checks the trajectory itself in physical units).
   double equality_tolerance = 1e-7;
   double inequality_tolerance = 1e-9;
-  /// Largest scaled violation (maxViolation) at which a major iterate may be returned. NLopt
+  /// Largest scaled violation (maxViolation) at which the final SQP iterate is returned. NLopt
   /// itself returns the best point within the tolerances above, which from a feasible start is the
-  /// start point however far SQP went (nlopt 2.7.1, slsqp.c): the wrapper returns the
-  /// lowest-objective iterate within this violation, else the least violated iterate, and the
-  /// planner's feasibility polish closes the remaining gap. 1e-4: 10 cm of terminal position,
-  /// 1e-4 rad of gamma, 1 m of segment continuity; the polish moves such a point by that much.
+  /// start point however far SQP went (nlopt 2.7.1, slsqp.c): the wrapper returns the last major
+  /// iterate instead when it is within this violation and its objective is no worse than NLopt's
+  /// pick, and the planner's feasibility polish closes the remaining gap. 1e-4: 10 cm of terminal
+  /// position, 1e-4 rad of gamma, 1 m of segment continuity; the polish moves such a point by that.
   double acceptable_violation = 1e-4;
   int max_evaluations = 5000;
   double max_time_s = 60.0;
@@ -47,7 +47,7 @@ struct SolverOptions {
 };
 
 struct SolverResult {
-  Eigen::VectorXd z;  ///< best point found
+  Eigen::VectorXd z;  ///< the returned point (SolverOptions::acceptable_violation says which)
   double objective = 0.0;
   bool solver_converged = false;  ///< the solver itself reports convergence (not yet verified)
   int code = 0;                   ///< the library's numeric status
