@@ -318,6 +318,20 @@ TEST(Planner, ZeroNodesIsAFailureWithAMessage) {
   EXPECT_NE(r.message.find("nodes"), std::string::npos);
 }
 
+// A cancelled plan (on_iteration returns false) stops at once: no later phase, no success.
+TEST(Planner, CancellingFromTheProgressCallbackStopsEveryPhase) {
+  const Scenario& sc = scenarios().get("case4");  // three phases when not cancelled
+  PlanOptions po;
+  int calls = 0;
+  po.on_iteration = [&calls](const IterationInfo&) { return ++calls < 5; };
+  const PlanResult r = planAscent(modelFor(sc), sc, po);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, "FORCED_STOP");
+  EXPECT_EQ(calls, 5);
+  ASSERT_EQ(r.stages.size(), 1u);
+  EXPECT_NE(r.message.find("not converged"), std::string::npos) << r.message;
+}
+
 TEST(Planner, EasternBoundOfFiveKilometresInTheJetStreamNeverSucceeds) {
   Scenario sc = scenarios().get("case2");
   sc.bounds.east_max_m = 5000.0;

@@ -329,6 +329,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     Scenario early = scenario;  // the problem of phases 1-2
     if (min_time_first) early.eta = 0.0;
     std::optional<Solved> best, last, early_best, latest;
+    bool cancelled = false;  // on_iteration asked to stop: no further phase
     const auto phase = [&](const Scenario& sc, double sharpness, bool chase, const std::string& label) {
       PlanOptions o = opt;
       o.aggregation_sharpness = sharpness;
@@ -337,6 +338,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
       Solved s = solveOnGrids(model, sc, o, solver, chase);
       finishPlan(model, sc, opt, 1, s);
       tally(total, s.res, label);
+      cancelled = s.sr.status == "FORCED_STOP";
       latest = s;
       if (s.res.verification.ok() && (!early_best || s.res.cost < early_best->res.cost) && &sc == &early)
         early_best = s;
@@ -349,13 +351,13 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     // Phase 1 need not restart SLSQP to chase first-order optimality when a smooth phase follows.
     phase(early, 0.0, !smooth, prefix + "exact");
     const bool stationary = early_best && early_best->res.first_order_optimal;
-    if (smooth && early_best && !stationary && opt.max_time_s - secondsSince(t0) > 0.5)
+    if (smooth && early_best && !stationary && !cancelled && opt.max_time_s - secondsSince(t0) > 0.5)
       phase(early, opt.aggregation_sharpness, true, prefix + "smooth");
-    if (min_time_first && early_best && opt.max_time_s - secondsSince(t0) > 0.5)
+    if (min_time_first && early_best && !cancelled && opt.max_time_s - secondsSince(t0) > 0.5)
       phase(scenario, opt.aggregation_sharpness, true, smooth ? "smooth" : "exact");
     // The plan: the best successful one for the requested cost, refined; else the last attempt.
     Solved chosen = best ? *best : last ? *last : *latest;  // phase 1 always runs
-    if (best && opt.refine_steps_factor > 1) {
+    if (best && !cancelled && opt.refine_steps_factor > 1) {
       Solved refined = chosen;
       refined.res.stages.clear();  // its solve is already tallied: count only the refinement
       refined.res.iterations = refined.res.evaluations = refined.res.gradient_evaluations = 0;
