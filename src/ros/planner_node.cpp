@@ -26,9 +26,12 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   reference_rate_hz_ = pnh_.param("reference_rate", 10.0);
   default_nodes_ = pnh_.param("nodes", 41);
   default_steps_ = pnh_.param("steps", 1000);
-  refine_steps_factor_ = std::max(1, pnh_.param("refine", 8));
+  refine_steps_factor_ = pnh_.param("refine", 8);
   default_max_time_s_ = pnh_.param("max_solve_time", 180.0);
   if (!(reference_rate_hz_ > 0.0)) throw std::invalid_argument("~reference_rate must be positive");
+  // The same range as the command line's --refine.
+  if (refine_steps_factor_ < 1 || refine_steps_factor_ > 64)
+    throw std::invalid_argument("~refine must be in [1, 64] (got " + std::to_string(refine_steps_factor_) + ")");
   base_model_ = std::make_shared<AirshipDynamics>(config_.model, makeWind(config_.wind, config_.wind.default_model));
 
   path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
