@@ -10,16 +10,22 @@
 namespace ascent_planner {
 namespace detail {
 
+/// `s` without leading and trailing blanks (spaces, tabs, a CR).
+inline std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+/// A line the readers skip: only blanks, or a comment starting with '#'.
+inline bool isBlankOrComment(const std::string& line) { return trim(line).empty() || line[0] == '#'; }
+
 /// Splits one CSV line at commas and trims blanks (and a trailing CR) from each field; a trailing
 /// comma gives a last, empty field.
 inline std::vector<std::string> splitCsv(const std::string& line) {
   std::vector<std::string> out;
   std::stringstream ss(line);
   std::string field;
-  while (std::getline(ss, field, ',')) {
-    const auto b = field.find_first_not_of(" \t\r"), e = field.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? "" : field.substr(b, e - b + 1));
-  }
+  while (std::getline(ss, field, ',')) out.push_back(trim(field));
   if (!line.empty() && line.back() == ',') out.push_back("");
   return out;
 }

@@ -36,6 +36,7 @@ void writeTrajectoryCsv(const std::string& path, const AirshipDynamics& model, c
   if (!f) throw InputFileError(path + ": write failed");
 }
 
+using detail::isBlankOrComment;
 using detail::splitCsv;
 
 ControlSchedule readControlScheduleCsv(const std::string& path) {
@@ -46,7 +47,7 @@ ControlSchedule readControlScheduleCsv(const std::string& path) {
   std::vector<std::string> header;
   while (std::getline(f, line)) {
     ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    if (isBlankOrComment(line)) continue;
     header = splitCsv(line);
     break;
   }
@@ -60,7 +61,7 @@ ControlSchedule readControlScheduleCsv(const std::string& path) {
   std::vector<Control> controls;
   while (std::getline(f, line)) {
     ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    if (isBlankOrComment(line)) continue;
     const std::vector<std::string> fields = splitCsv(line);
     if (fields.size() != header.size())
       throw InputFileError(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(header.size()) +

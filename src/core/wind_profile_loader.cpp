@@ -20,9 +20,8 @@ constexpr double kKnot = 0.514444;  // m/s
 
 /// Parses a whole field as a finite number; false for blank; throws for text.
 bool number(const std::string& field, double& v, const std::string& source, int line, const char* column) {
-  const auto b = field.find_first_not_of(" \t\r"), e = field.find_last_not_of(" \t\r");
-  if (b == std::string::npos) return false;
-  const std::string s = field.substr(b, e - b + 1);
+  const std::string s = detail::trim(field);
+  if (s.empty()) return false;
   if (!detail::parseNumber(s, v)) fail(source, line, std::string("column ") + column + " is not a number: '" + s + "'");
   return true;
 }
@@ -72,7 +71,7 @@ LoadedWindProfile parseSounding(const std::string& text, const std::string& sour
       continue;
     }
     if (in_data) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos || line.find(':') != std::string::npos ||
+      if (detail::trim(line).empty() || line.find(':') != std::string::npos ||
           line.find("Station") != std::string::npos || line.find('<') != std::string::npos) {
         in_data = false;  // end of the table
       } else {
@@ -157,7 +156,7 @@ LoadedWindProfile parseCsvProfile(const std::string& text, const std::string& so
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++n;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    if (detail::isBlankOrComment(line)) continue;
     header = detail::splitCsv(line);
     break;
   }
@@ -173,7 +172,7 @@ LoadedWindProfile parseCsvProfile(const std::string& text, const std::string& so
   const bool thermo = ct >= 0 && cp >= 0;
   while (std::getline(in, line)) {
     ++n;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    if (detail::isBlankOrComment(line)) continue;
     const std::vector<std::string> f = detail::splitCsv(line);
     if (f.size() != header.size())
       fail(source, n, "expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()));
