@@ -35,22 +35,30 @@ catkin_package(
 # Core library: the flight model and the optimizer. No ROS include, no ROS link (checked by
 # scripts/check_core_is_ros_free, run by scripts/test).
 add_library(ascent_planner_core
-  src/core/math.cpp
-  src/core/environment.cpp
-  src/core/vehicle.cpp
-  src/core/dynamics.cpp
-  src/core/integrator.cpp
-  src/core/config_loader.cpp
-  src/core/trajectory_csv.cpp
-  src/core/path_constraints.cpp
-  src/core/shooting_transcription.cpp
-  src/core/slsqp_solver.cpp
-  src/core/trajectory_verifier.cpp
-  src/core/ascent_planner.cpp
-  src/core/scenario_loader.cpp
-  src/core/feasibility_polish.cpp
-  src/core/optimality_check.cpp
-  src/core/wind_profile_loader.cpp)
+  src/core/common/types.cpp
+  src/core/math/bicubic_hermite.cpp
+  src/core/math/monotone_cubic.cpp
+  src/core/environment/atmosphere.cpp
+  src/core/environment/jet_stream_wind.cpp
+  src/core/environment/tabulated_wind.cpp
+  src/core/vehicle/aerodynamics.cpp
+  src/core/vehicle/trim_solver.cpp
+  src/core/vehicle/thrust_model.cpp
+  src/core/dynamics/airship_dynamics.cpp
+  src/core/dynamics/rk4_integrator.cpp
+  src/core/dynamics/control_schedule.cpp
+  src/core/dynamics/simulation.cpp
+  src/core/problem/path_constraints.cpp
+  src/core/nlp/slsqp_solver.cpp
+  src/core/nlp/feasibility_polish.cpp
+  src/core/nlp/optimality_check.cpp
+  src/core/transcription/shooting_transcription.cpp
+  src/core/planner/trajectory_verifier.cpp
+  src/core/planner/ascent_planner.cpp
+  src/core/io/config_loader.cpp
+  src/core/io/scenario_loader.cpp
+  src/core/io/trajectory_csv.cpp
+  src/core/io/wind_profile_loader.cpp)
 target_include_directories(ascent_planner_core PUBLIC include)
 target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp NLopt::nlopt)
 target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)

@@ -42,6 +42,6 @@ ascent_build() {
     ln -sfn ../.devel "$dir/devel"
   fi
   cmake -S "$ROOT" -B "$dir" -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release "${extra[@]}" "$@" \
-    >"$dir.cmake.log" 2>&1 || { cat "$dir.cmake.log"; return 1; }
+    >"$dir/cmake.log" 2>&1 || { cat "$dir/cmake.log"; return 1; }
   cmake --build "$dir" -- -j"$(nproc)"
 }

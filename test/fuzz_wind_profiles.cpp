@@ -4,7 +4,7 @@
 #include <string>
 
 #include "ascent_planner/environment/tabulated_wind.h"
-#include "ascent_planner/environment/wind_profile_loader.h"
+#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
 
 using namespace ascent_planner;
@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const TabulatedWind w("fuzz", p.wind.altitude_m, p.wind.east_mps, p.wind.north_mps);
       const WindSample s = w.at(0.5 * (p.wind.altitude_m.front() + p.wind.altitude_m.back()));
       if (!(s.east_mps == s.east_mps)) __builtin_trap();
-    } catch (const InputFileError&) {
+    } catch (const InputError&) {
     } catch (const std::invalid_argument&) {
     }
   }

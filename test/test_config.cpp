@@ -19,7 +19,7 @@ std::string defaultYaml() {
 std::string errorOf(const std::string& yaml) {
   try {
     parseConfig(yaml, "test.yaml");
-  } catch (const ConfigError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";
@@ -67,6 +67,6 @@ TEST(Config, UnknownKeyAndUnknownWindAreRejected) {
 }
 
 TEST(Config, UnreadableFileIsReported) {
-  EXPECT_THROW(loadConfig("/nonexistent/via200.yaml"), ConfigError);
+  EXPECT_THROW(loadConfig("/nonexistent/via200.yaml"), InputError);
   EXPECT_NE(errorOf("airship: [1, 2").find("YAML syntax error"), std::string::npos);
 }

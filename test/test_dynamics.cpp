@@ -6,7 +6,9 @@
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/dynamics/numdiff.h"
+#include "ascent_planner/dynamics/control_schedule.h"
 #include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/dynamics/simulation.h"
 #include "test_helpers.h"
 
 using namespace ascent_planner;

@@ -7,8 +7,8 @@
 
 #include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/io/scenario_loader.h"
-#include "ascent_planner/solver/ascent_planner.h"
-#include "ascent_planner/solver/feasibility_polish.h"
+#include "ascent_planner/planner/ascent_planner.h"
+#include "ascent_planner/nlp/feasibility_polish.h"
 #include "ascent_planner/transcription/shooting_transcription.h"
 #include "test_helpers.h"
 

@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "ascent_planner/environment/tabulated_wind.h"
-#include "ascent_planner/environment/wind_profile_loader.h"
+#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
-#include "ascent_planner/solver/ascent_planner.h"
+#include "ascent_planner/planner/ascent_planner.h"
 #include "test_helpers.h"
 
 using namespace ascent_planner;
@@ -26,7 +26,7 @@ std::string readFile(const std::string& path) {
 std::string errorOf(const std::function<void()>& f) {
   try {
     f();
-  } catch (const InputFileError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";

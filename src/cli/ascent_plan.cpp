@@ -10,11 +10,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "ascent_planner/dynamics/rk4_integrator.h"
-#include "ascent_planner/environment/wind_profile_loader.h"
+#include "ascent_planner/dynamics/control_schedule.h"
+#include "ascent_planner/dynamics/simulation.h"
+#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
-#include "ascent_planner/solver/ascent_planner.h"
+#include "ascent_planner/planner/ascent_planner.h"
 #include "ascent_planner/vehicle/trim_solver.h"
 #include "cli_common.h"
 

@@ -7,7 +7,7 @@
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/io/config_loader.h"
-#include "ascent_planner/solver/ascent_planner.h"
+#include "ascent_planner/planner/ascent_planner.h"
 
 namespace ascent_planner {
 namespace cli {

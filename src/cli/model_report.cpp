@@ -3,7 +3,8 @@
 #include <cstdlib>
 #include <ostream>
 
-#include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/dynamics/control_schedule.h"
+#include "ascent_planner/dynamics/simulation.h"
 #include "ascent_planner/vehicle/trim_solver.h"
 #include "cli_common.h"
 

@@ -18,7 +18,7 @@ std::string packageConfigDir() { return ASCENT_DEFAULT_CONFIG_DIR; }
 PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   const std::string config_file = pnh_.param<std::string>("config_file", packageConfigDir() + "/via200.yaml");
   const std::string scenarios_file = pnh_.param<std::string>("scenarios_file", packageConfigDir() + "/scenarios.yaml");
-  config_ = loadConfig(config_file);  // throws ConfigError: main() reports it and exits
+  config_ = loadConfig(config_file);  // throws InputError: main() reports it and exits
   scenarios_ = loadScenarios(scenarios_file, config_);
   default_scenario_ = pnh_.param<std::string>("default_scenario", scenarios_.default_name);
   scenarios_.get(default_scenario_);  // throws for an unknown default
@@ -72,7 +72,7 @@ Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
   Scenario s;
   try {
     s = scenarios_.get(name);
-  } catch (const ConfigError& e) {
+  } catch (const InputError& e) {
     throw std::invalid_argument(std::string("scenario: ") + e.what());
   }
   if (req.override_weights) {
@@ -99,9 +99,7 @@ Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
     throw std::invalid_argument("wind: 'current' needs a profile on ~wind_profile first");
   try {
     validateScenario(s, config_.wind);
-  } catch (const ConfigError& e) {  // unknown wind
-    throw std::invalid_argument(std::string("wind: ") + e.what());
-  } catch (const InputFileError& e) {  // a bad profile file
+  } catch (const InputError& e) {  // an unknown wind or a bad profile file
     throw std::invalid_argument(std::string("wind: ") + e.what());
   }
   return s;

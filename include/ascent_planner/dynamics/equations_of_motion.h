@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "ascent_planner/math/polynomial.h"
+
 namespace ascent_planner {
 
 /// Environment and vehicle quantities that depend on the state only through h and gamma.
@@ -42,14 +44,6 @@ WindVariation<S> windVariation(const S& speed, const S& gamma, const S& psi, con
           wn * (cf * sg * cp + sf * sp) + we * (cf * sg * sp - sf * cp)};
 }
 
-/// Ascending-power polynomial c0 + c1 a + ... (Eq. 10).
-template <typename S>
-S polynomial5(const std::array<double, 5>& c, const S& a) {
-  S v = S(c[4]);
-  for (int k = 3; k >= 0; --k) v = v * a + c[k];
-  return v;
-}
-
 /// State derivative of Eqs. 4 and 9:
 ///   Vdot     = [(T cos a - D) - (mg - B) sin g] / m_T - wdot_wx
 ///   gammadot = [(T sin a + L) cos phi - (mg - B) cos g] / (m_T V) + (wdot_wz cos phi + wdot_wy sin phi) / V
@@ -71,7 +65,7 @@ Eigen::Matrix<S, 6, 1> equationsOfMotion(const Eigen::Matrix<S, 6, 1>& x, const 
   const S& phi = u(2);
   const S T = u(0) * env.max_thrust;
   const S qS = 0.5 * env.density * V * V * area_m2;
-  const S L = qS * polynomial5(lift_coeff, alpha), D = qS * polynomial5(drag_coeff, alpha);
+  const S L = qS * polynomial(lift_coeff, alpha), D = qS * polynomial(drag_coeff, alpha);
   const WindVariation<S> w = windVariation(V, g, psi, phi, env);
   const S cg = cos(g), sg = sin(g), cf = cos(phi), sf = sin(phi);
   const S normal = T * sin(alpha) + L;

@@ -3,13 +3,13 @@
 #pragma once
 
 #include <map>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/environment/jet_stream_wind.h"
-#include "ascent_planner/transcription/constraint_bounds.h"
+#include "ascent_planner/problem/constraint_bounds.h"
+#include "ascent_planner/io/input_error.h"
 
 namespace ascent_planner {
 
@@ -33,22 +33,16 @@ struct PlannerConfig {
   BoundaryConditions boundary;
 };
 
-/// Thrown for a config that cannot be used; the message names the file and the key.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// Loads and validates a configuration file. Every key is required, unknown keys are rejected
 /// (a typo must not silently fall back to a default), values must be finite and in range.
-/// @throws ConfigError naming the key.
+/// @throws InputError naming the key.
 PlannerConfig loadConfig(const std::string& path);
 /// The same from YAML text; `source` names it in messages.
 PlannerConfig parseConfig(const std::string& yaml_text, const std::string& source = "<string>");
 
 /// Builds a wind model by name: "none", "jet_stream", "profile:<name>" (or a bare profile name)
 /// or "file:<path>" (a Wyoming sounding or a CSV profile, wind_profile_loader.h).
-/// @throws ConfigError for an unknown name, InputFileError for a bad file.
+/// @throws InputError for an unknown name or a bad file.
 WindModelPtr makeWind(const WindConfig& config, const std::string& name);
 
 }  // namespace ascent_planner

@@ -6,18 +6,18 @@
 #include <string>
 
 #include "ascent_planner/io/config_loader.h"
-#include "ascent_planner/transcription/scenario.h"
+#include "ascent_planner/problem/scenario.h"
 
 namespace ascent_planner {
 
 struct ScenarioSet {
   std::string default_name;
   std::map<std::string, Scenario> scenarios;
-  /// @throws ConfigError listing the known names.
+  /// @throws InputError listing the known names.
   const Scenario& get(const std::string& name) const;
 };
 
-/// @throws ConfigError naming the file and key.
+/// @throws InputError naming the file and key.
 ScenarioSet loadScenarios(const std::string& path, const PlannerConfig& base);
 ScenarioSet parseScenarios(const std::string& yaml_text, const PlannerConfig& base,
                            const std::string& source = "<string>");

@@ -12,7 +12,7 @@
 #include "ascent_planner/PlanTrajectory.h"
 #include "ascent_planner/ReferenceState.h"
 #include "ascent_planner/dynamics/airship_dynamics.h"
-#include "ascent_planner/solver/ascent_planner.h"
+#include "ascent_planner/planner/ascent_planner.h"
 
 namespace ascent_planner {
 namespace ros_conversions {

@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
+#include "ascent_planner/dynamics/control_schedule.h"
 #include "ascent_planner/dynamics/rk4_integrator.h"
+#include "ascent_planner/dynamics/simulation.h"
 #include "ascent_planner/dynamics/trajectory.h"
-#include "ascent_planner/solver/nlp_problem.h"
-#include "ascent_planner/transcription/path_constraints.h"
-#include "ascent_planner/transcription/scenario.h"
+#include "ascent_planner/nlp/nlp_problem.h"
+#include "ascent_planner/problem/path_constraints.h"
+#include "ascent_planner/problem/scenario.h"
 
 namespace ascent_planner {
 

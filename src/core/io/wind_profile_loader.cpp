@@ -1,0 +1,211 @@
+#include "ascent_planner/io/wind_profile_loader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "ascent_planner/common/types.h"
+#include "ascent_planner/io/trajectory_csv.h"
+#include "csv_util.h"
+
+namespace ascent_planner {
+
+namespace {
+
+constexpr double kKnot = 0.514444;  // m/s
+
+[[noreturn]] void fail(const std::string& source, int line, const std::string& what) {
+  throw InputError(source + (line > 0 ? ":" + std::to_string(line) : "") + ": " + what);
+}
+
+/// Parses a whole field as a finite number; false for blank; throws for text.
+bool number(const std::string& field, double& v, const std::string& source, int line, const char* column) {
+  const std::string s = detail::trim(field);
+  if (s.empty()) return false;
+  if (!detail::parseNumber(s, v)) fail(source, line, std::string("column ") + column + " is not a number: '" + s + "'");
+  return true;
+}
+
+/// Appends a level; drops an altitude already seen, rejects a lower one.
+void addLevel(LoadedWindProfile& p, const std::string& source, double h, double east, double north, int line) {
+  if (!p.wind.altitude_m.empty()) {
+    const double last = p.wind.altitude_m.back();
+    if (h == last) {
+      ++p.duplicate_rows;
+      return;
+    }
+    if (h < last)
+      fail(source, line, "heights must increase (" + std::to_string(h) + " m after " + std::to_string(last) + " m)");
+  }
+  p.wind.altitude_m.push_back(h);
+  p.wind.east_mps.push_back(east);
+  p.wind.north_mps.push_back(north);
+}
+
+void finish(LoadedWindProfile& p, const std::string& source) {
+  if (p.wind.altitude_m.size() < 2)
+    fail(source, 0, "needs at least two usable levels (found " + std::to_string(p.wind.altitude_m.size()) + ")");
+}
+
+}  // namespace
+
+LoadedWindProfile parseSounding(const std::string& text, const std::string& source) {
+  LoadedWindProfile p;
+  p.source = source + " (Wyoming TEXT:LIST sounding)";
+  p.wind.name = source;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0, header_line = 0, dashes_after_header = 0;
+  bool in_data = false, have_elevation = false;
+  double elevation = 0.0;
+  std::vector<std::string> data_lines;
+  std::vector<int> data_numbers;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!header_line && line.find("PRES") != std::string::npos && line.find("HGHT") != std::string::npos) {
+      header_line = n;
+      continue;
+    }
+    if (header_line && !in_data) {
+      if (line.find("-----") != std::string::npos && ++dashes_after_header == 1) in_data = true;
+      continue;
+    }
+    if (in_data) {
+      if (detail::trim(line).empty() || line.find(':') != std::string::npos ||
+          line.find("Station") != std::string::npos || line.find('<') != std::string::npos) {
+        in_data = false;  // end of the table
+      } else {
+        data_lines.push_back(line);
+        data_numbers.push_back(n);
+        continue;
+      }
+    }
+    const auto pos = line.find("Station elevation:");
+    if (pos != std::string::npos) {
+      double v;
+      if (number(line.substr(pos + 18), v, source, n, "Station elevation")) {
+        elevation = v;
+        have_elevation = true;
+      }
+    }
+  }
+  if (!header_line) fail(source, 0, "no sounding header (PRES HGHT TEMP ... DRCT SKNT) found");
+  if (data_lines.empty()) fail(source, 0, "the sounding has no data rows");
+  constexpr int kWidth = 7, kColumns = 11;
+  bool first = true;
+  for (std::size_t r = 0; r < data_lines.size(); ++r) {
+    std::string l = data_lines[r];
+    while (!l.empty() && (l.back() == '\r' || l.back() == ' ')) l.pop_back();
+    const int ln = data_numbers[r];
+    if (l.size() > static_cast<std::size_t>(kWidth * kColumns + 2))
+      fail(source, ln, "row longer than the 11 columns of a sounding");
+    auto field = [&](int c) {
+      return static_cast<std::size_t>(c * kWidth) < l.size() ? l.substr(c * kWidth, kWidth) : std::string();
+    };
+    // Fields are right-aligned in 7-character columns: a row whose last character does not end a
+    // column was cut off (a truncated download or a hand edit).
+    if (l.size() % kWidth != 0) fail(source, ln, "truncated row (ends inside a column)");
+    double pres, hght, temp, drct, sknt;
+    const bool has_p = number(field(0), pres, source, ln, "PRES");
+    const bool has_h = number(field(1), hght, source, ln, "HGHT");
+    const bool has_t = number(field(2), temp, source, ln, "TEMP");
+    for (int c = 3; c < 6; ++c) {
+      double dummy;
+      number(field(c), dummy, source, ln, c == 3 ? "DWPT" : c == 4 ? "RELH" : "MIXR");
+    }
+    const bool has_d = number(field(6), drct, source, ln, "DRCT");
+    const bool has_s = number(field(7), sknt, source, ln, "SKNT");
+    for (int c = 8; c < 11; ++c) {
+      double dummy;
+      number(field(c), dummy, source, ln, c == 8 ? "THTA" : c == 9 ? "THTE" : "THTV");
+    }
+    if (!has_h || !has_d || !has_s) {
+      ++p.skipped_rows;
+      continue;
+    }
+    if (drct < 0.0 || drct > 360.0) fail(source, ln, "DRCT must be in [0, 360] deg");
+    if (sknt < 0.0) fail(source, ln, "SKNT must not be negative");
+    if (first) {
+      if (!have_elevation) elevation = hght;
+      p.reference_altitude_m = elevation;
+      first = false;
+    }
+    const double w = sknt * kKnot, d = deg2rad(drct);
+    const std::size_t before = p.wind.altitude_m.size();
+    addLevel(p, source, hght - elevation, -w * std::sin(d), -w * std::cos(d), ln);  // Eq. 15
+    if (p.wind.altitude_m.size() > before) {
+      p.temperature_k.push_back(has_t ? temp + 273.15 : NAN);
+      p.pressure_pa.push_back(has_p ? pres * 100.0 : NAN);
+    }
+  }
+  finish(p, source);
+  bool complete = true;
+  for (std::size_t i = 0; i < p.temperature_k.size(); ++i)
+    complete = complete && std::isfinite(p.temperature_k[i]) && std::isfinite(p.pressure_pa[i]);
+  if (!complete) p.temperature_k.clear(), p.pressure_pa.clear();
+  return p;
+}
+
+LoadedWindProfile parseCsvProfile(const std::string& text, const std::string& source) {
+  LoadedWindProfile p;
+  p.source = source + " (CSV profile)";
+  p.wind.name = source;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++n;
+    if (detail::isBlankOrComment(line)) continue;
+    header = detail::splitCsv(line);
+    break;
+  }
+  if (header.empty()) fail(source, 0, "empty file (expected header altitude_m,wind_east_mps,wind_north_mps)");
+  auto col = [&](const char* name) {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  };
+  const int ch = col("altitude_m"), ce = col("wind_east_mps"), cn = col("wind_north_mps"), ct = col("temperature_k"),
+            cp = col("pressure_pa");
+  if (ch < 0 || ce < 0 || cn < 0) fail(source, n, "header must contain altitude_m, wind_east_mps and wind_north_mps");
+  const bool thermo = ct >= 0 && cp >= 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (detail::isBlankOrComment(line)) continue;
+    const std::vector<std::string> f = detail::splitCsv(line);
+    if (f.size() != header.size())
+      fail(source, n, "expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()));
+    double h, e, no, t = NAN, pr = NAN;
+    const bool ok = number(f[ch], h, source, n, "altitude_m") & number(f[ce], e, source, n, "wind_east_mps") &
+                    number(f[cn], no, source, n, "wind_north_mps");
+    if (thermo) {
+      number(f[ct], t, source, n, "temperature_k");
+      number(f[cp], pr, source, n, "pressure_pa");
+    }
+    if (!ok) {
+      ++p.skipped_rows;
+      continue;
+    }
+    const std::size_t before = p.wind.altitude_m.size();
+    addLevel(p, source, h, e, no, n);
+    if (thermo && p.wind.altitude_m.size() > before) {
+      p.temperature_k.push_back(t);
+      p.pressure_pa.push_back(pr);
+    }
+  }
+  finish(p, source);
+  return p;
+}
+
+LoadedWindProfile loadWindProfile(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": cannot open file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str();
+  const bool sounding = text.find("PRES") != std::string::npos && text.find("HGHT") != std::string::npos;
+  return sounding ? parseSounding(text, path) : parseCsvProfile(text, path);
+}
+
+}  // namespace ascent_planner
