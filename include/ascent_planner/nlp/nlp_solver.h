@@ -14,12 +14,19 @@ namespace ascent_planner {
 
 /// Progress report, emitted after each major iteration (an evaluation with gradients).
 struct IterationInfo {
+  std::string stage;  ///< the planning phase reporting, e.g. "solve" or "refine"
   int iteration = 0;
   int evaluations = 0;
   double objective = 0.0;
   double max_violation = 0.0;  ///< max(|c_E|, max(c_I, 0)), in the problem's scaled units
   double elapsed_s = 0.0;
 };
+
+/// The NLP backends the planner can use.
+enum class SolverBackend { kIpopt, kSlsqp };
+/// "ipopt" or "slsqp". @throws std::invalid_argument naming the accepted values.
+SolverBackend parseSolverBackend(const std::string& name);
+const char* toString(SolverBackend backend);
 
 struct SolverOptions {
   /// Stop when a feasible step changes f by less than this fraction (SLSQP's only optimality

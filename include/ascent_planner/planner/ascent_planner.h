@@ -21,6 +21,7 @@
 namespace ascent_planner {
 
 struct PlanOptions {
+  SolverBackend backend = SolverBackend::kSlsqp;  ///< the NLP backend (`--solver`, `~solver`)
   int nodes = 41;              ///< control nodes of the final grid
   int min_total_steps = 1000;  ///< RK4 steps of the optimization, at least (see refine_steps_factor)
   int segments = 10;           ///< multiple-shooting segments (1: single shooting)

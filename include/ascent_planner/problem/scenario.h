@@ -22,6 +22,9 @@ struct Scenario {
   /// A tabulated wind that stops below the target altitude is refused unless this is set; then
   /// its last value is held above the table.
   bool hold_wind_above_profile = false;
+  /// Height of the launch site above sea level, m. Planner altitudes h are above the site; the
+  /// atmosphere, the ceiling and the wind lookup use h + site_elevation_m.
+  double site_elevation_m = 0.0;
   BoundaryConditions boundary;
   ConstraintBounds bounds;
 };

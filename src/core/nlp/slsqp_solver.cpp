@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -154,6 +155,14 @@ std::string statusMessage(nlopt_result r) {
 }
 
 }  // namespace
+
+SolverBackend parseSolverBackend(const std::string& name) {
+  if (name == "ipopt") return SolverBackend::kIpopt;
+  if (name == "slsqp") return SolverBackend::kSlsqp;
+  throw std::invalid_argument("solver must be 'ipopt' or 'slsqp' (got '" + name + "')");
+}
+
+const char* toString(SolverBackend b) { return b == SolverBackend::kIpopt ? "ipopt" : "slsqp"; }
 
 SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, const SolverOptions& options) {
   SolverResult out;

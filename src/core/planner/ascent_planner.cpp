@@ -315,6 +315,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
   SlsqpSolver default_solver;
   if (!solver) solver = &default_solver;
   try {
+    if (opt.backend != SolverBackend::kSlsqp)
+      throw std::invalid_argument(std::string("solver: ") + toString(opt.backend) + " is not available yet");
     if (opt.nodes < 2) throw std::invalid_argument("nodes must be at least 2 (got " + std::to_string(opt.nodes) + ")");
     // The phases, each warm-started from the best verified plan of the one before:
     //  1. exact per-interval maxima, from the generic guess (or the caller's warm start);
