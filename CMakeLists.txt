@@ -20,6 +20,9 @@ find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(OpenMP REQUIRED)
 
 add_message_files(FILES PlanControls.msg PlanTrajectory.msg ReferenceState.msg WindProfile.msg)
 add_service_files(FILES PlanAscent.srv)
@@ -49,10 +52,16 @@ add_library(ascent_planner_core
   src/core/dynamics/control_schedule.cpp
   src/core/dynamics/simulation.cpp
   src/core/problem/path_constraints.cpp
+  src/core/problem/cost.cpp
+  src/core/nlp/nlp_problem.cpp
+  src/core/nlp/nlp_solver.cpp
+  src/core/nlp/ipopt_solver.cpp
   src/core/nlp/slsqp_solver.cpp
   src/core/nlp/feasibility_polish.cpp
   src/core/nlp/optimality_check.cpp
-  src/core/transcription/shooting_transcription.cpp
+  src/core/transcription/interval_rollout.cpp
+  src/core/transcription/multiple_shooting.cpp
+  src/core/planner/initial_guess.cpp
   src/core/planner/trajectory_verifier.cpp
   src/core/planner/ascent_planner.cpp
   src/core/io/config_loader.cpp
@@ -60,7 +69,7 @@ add_library(ascent_planner_core
   src/core/io/trajectory_csv.cpp
   src/core/io/wind_profile_loader.cpp)
 target_include_directories(ascent_planner_core PUBLIC include)
-target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp NLopt::nlopt)
+target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp NLopt::nlopt PkgConfig::IPOPT OpenMP::OpenMP_CXX)
 target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)
 target_compile_definitions(ascent_planner_core PUBLIC EIGEN_MPL2_ONLY)
 

@@ -48,6 +48,16 @@ class AirshipDynamics {
   AirshipDynamics(const ModelParameters& parameters, WindModelPtr wind);
   /// The same vehicle in another wind; the thrust table is shared, not rebuilt.
   AirshipDynamics withWind(WindModelPtr wind) const;
+  /// The model the optimizer differentiates: identical inside the model's domain (|gamma| within
+  /// the thrust table, h >= 0), continued smoothly outside it, where the model itself holds its
+  /// end values (MODEL-NOTES: the thrust table clamps gamma and h, the winds hold below the
+  /// ground). Plans ride those edges for hours (the gamma limit is the table's edge, the jet cases
+  /// fly along the ground), and a Newton-type solver cannot converge on a kink; the returned
+  /// trajectory is always re-integrated and verified on this model, not on the extension. The
+  /// thrust table is tabulated over gamma +-3 deg and h -2 km beyond its grid (built on the first
+  /// call and shared by every copy); winds below the ground continue as their second-order
+  /// Taylor expansion at h = 0.
+  AirshipDynamics forOptimization() const;
 
   /// xdot = f(x, u), Eqs. 4 and 9.
   State rates(const State& x, const Control& u) const;
@@ -65,13 +75,16 @@ class AirshipDynamics {
   const MassModel& mass() const { return mass_; }
 
  private:
-  AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<const ThrustModel> thrust);
+  /// The thrust tables of a vehicle: the model's, and (built on demand) the extended one.
+  struct ThrustTables;
+  AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<ThrustTables> tables, bool extended);
 
   ModelParameters parameters_;
   StandardAtmosphere atmosphere_;
   Aerodynamics aero_;
   MassModel mass_;
-  std::shared_ptr<const ThrustModel> thrust_;
+  std::shared_ptr<ThrustTables> tables_;
+  const ThrustModel* thrust_ = nullptr;  ///< the model's table or the extended one
   WindModelPtr wind_;
 };
 

@@ -1,5 +1,7 @@
 /// @file feasibility_polish.h
-/// @brief Gauss-Newton restoration of feasibility after the SQP stalls near a solution.
+/// @brief Least-norm Gauss-Newton restoration of feasibility: from a nearly feasible point (a
+///        solve on a coarser grid, a solver stopped within its tolerance) to one within a tight
+///        tolerance, moving z as little as possible so that the cost changes only at second order.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,13 +18,13 @@ struct PolishResult {
   bool converged = false;
 };
 
-/// SLSQP on this problem can stall at a point whose cost is converged but whose constraints are
-/// violated by 1e-5..1e-3 (the per-interval maxima switch their arg-max between iterations). From
-/// such a point this applies minimum-norm Newton corrections dz = -A^+ c on the equalities and the
-/// violated inequalities (A their Jacobian), kept inside the bounds, with a backtracking line search
-/// on the largest violation, until it is below `tolerance` (scaled units). The step is the smallest
-/// change of z that restores feasibility, so the cost moves only at second order.
-PolishResult polishFeasibility(NlpProblem& problem, const Eigen::VectorXd& z0, double tolerance = 1e-10,
-                               int max_iterations = 30);
+/// Each iteration takes the minimum-norm step dz with c_i + J_i dz = b_i for the equality rows and
+/// for every inequality row that is violated or that the step would push over a bound (b_i that
+/// bound: an active-set loop), with variables the step would push out of their box fixed at the
+/// box, solved sparsely through the normal equations (J J^T) y = r, dz = J^T y; then a
+/// backtracking line search on the largest violation. Rows inside their bounds stay free to move
+/// inward. Stops when the largest violation (scaled units) is below `tolerance`.
+PolishResult polishFeasibility(NlpProblem& problem, const Eigen::VectorXd& z0, double tolerance,
+                               int max_iterations = 20);
 
 }  // namespace ascent_planner

@@ -1,43 +1,75 @@
 /// @file nlp_problem.h
-/// @brief A smooth nonlinear program: min f(z) s.t. c_E(z) = 0, c_I(z) <= 0, lb <= z <= ub
-///        (Eqs. 21-22), independent of any solver library.
+/// @brief A sparse nonlinear program, independent of any solver library:
+///        min f(z) s.t. c_l <= c(z) <= c_u, z_l <= z <= z_u (Eqs. 21-22; an equality has c_l = c_u).
 #pragma once
 
-#include <algorithm>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 namespace ascent_planner {
 
-/// Values, and (when asked) first derivatives, at one point z.
-struct NlpEvaluation {
-  double objective = 0.0;
-  Eigen::VectorXd gradient;           ///< df/dz
-  Eigen::VectorXd equalities;         ///< c_E(z)
-  Eigen::MatrixXd equality_jacobian;  ///< dc_E/dz, rows = constraints
-  Eigen::VectorXd inequalities;       ///< c_I(z) (<= 0 is feasible)
-  Eigen::MatrixXd inequality_jacobian;
-  bool has_gradients = false;
+/// A named, contiguous block of variables or constraint rows (e.g. "controls", "defects").
+struct NlpBlock {
+  std::string name;
+  int offset = 0;
+  int size = 0;
 };
 
-/// max(|c_E|, max(c_I, 0)): the largest constraint violation of an evaluation.
-inline double maxViolation(const NlpEvaluation& e) {
-  double v = 0.0;
-  if (e.equalities.size()) v = e.equalities.cwiseAbs().maxCoeff();
-  if (e.inequalities.size()) v = std::max(v, e.inequalities.maxCoeff());
-  return v;
-}
+/// Coordinates of the structurally non-zero entries of a sparse matrix. Declared once per
+/// problem; the values of every evaluation come in the same order.
+struct SparsityPattern {
+  std::vector<int> rows, cols;
+  int nnz() const { return static_cast<int>(rows.size()); }
+  void add(int row, int col) {
+    rows.push_back(row);
+    cols.push_back(col);
+  }
+};
+
+/// What one evaluation fills, preallocated by NlpProblem::createData() and overwritten in place.
+struct NlpData {
+  double objective = 0.0;
+  Eigen::VectorXd gradient;     ///< df/dz (filled with derivatives)
+  Eigen::VectorXd constraints;  ///< c(z)
+  Eigen::VectorXd jacobian;     ///< dc/dz values in jacobianPattern() order (with derivatives)
+  bool has_derivatives = false;
+};
+
+using SparseMatrixRM = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
 class NlpProblem {
  public:
   virtual ~NlpProblem() = default;
   virtual int numVariables() const = 0;
-  virtual int numEqualities() const = 0;
-  virtual int numInequalities() const = 0;
-  virtual Eigen::VectorXd lowerBounds() const = 0;
-  virtual Eigen::VectorXd upperBounds() const = 0;
-  /// Evaluates everything at z; derivatives only if with_gradients.
-  virtual void evaluate(const Eigen::VectorXd& z, bool with_gradients, NlpEvaluation& out) = 0;
+  virtual int numConstraints() const = 0;
+  /// The named variable and constraint blocks, in order, covering every variable and row.
+  virtual const std::vector<NlpBlock>& variableBlocks() const = 0;
+  virtual const std::vector<NlpBlock>& constraintBlocks() const = 0;
+  virtual Eigen::VectorXd variableLower() const = 0;
+  virtual Eigen::VectorXd variableUpper() const = 0;
+  virtual Eigen::VectorXd constraintLower() const = 0;
+  virtual Eigen::VectorXd constraintUpper() const = 0;
+  /// The Jacobian's pattern, fixed for the problem's lifetime.
+  virtual const SparsityPattern& jacobianPattern() const = 0;
+  /// calc (values) and, with derivatives, calcDiff (gradient and Jacobian values) at z.
+  /// @throws std::runtime_error when the model cannot be evaluated there (e.g. a diverged rollout).
+  virtual void evaluate(const Eigen::VectorXd& z, bool derivatives, NlpData& data) = 0;
+
+  /// Exact Hessian of the Lagrangian sigma f(z) + lambda^T c(z), lower triangle, when available.
+  virtual bool hasHessian() const { return false; }
+  virtual const SparsityPattern& hessianPattern() const;
+  virtual void hessian(const Eigen::VectorXd& z, double sigma, const Eigen::VectorXd& lambda, Eigen::VectorXd& values);
+
+  /// A data object sized for this problem.
+  NlpData createData() const;
 };
+
+/// Largest violation of the constraint bounds, max_i max(c_l,i - c_i, c_i - c_u,i, 0).
+double maxViolation(const NlpProblem& problem, const NlpData& data);
+/// The Jacobian values of `data` as a sparse matrix (duplicate coordinates are summed).
+SparseMatrixRM jacobianMatrix(const NlpProblem& problem, const NlpData& data);
 
 }  // namespace ascent_planner

@@ -1,9 +1,11 @@
 /// @file nlp_solver.h
-/// @brief The project's solver interface: options with explicit tolerances, a result that carries
-///        the solver's status as text. No solver library header appears here.
+/// @brief The solver boundary: one solve(problem) call, options with explicit tolerances, and a
+///        result with a neutral status. No solver library header appears here, and no caller sees
+///        a backend's own status strings except as `detail`.
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -12,14 +14,14 @@
 
 namespace ascent_planner {
 
-/// Progress report, emitted after each major iteration (an evaluation with gradients).
+/// Progress report, emitted after each major iteration.
 struct IterationInfo {
   std::string stage;  ///< the planning phase reporting, e.g. "solve" or "refine"
   int iteration = 0;
   int evaluations = 0;
   double objective = 0.0;
-  double max_violation = 0.0;  ///< max(|c_E|, max(c_I, 0)), in the problem's scaled units
-  double elapsed_s = 0.0;
+  double max_violation = 0.0;  ///< largest violation of the constraint bounds, scaled units
+  double elapsed_s = 0.0;      ///< since the start of this solve
 };
 
 /// The NLP backends the planner can use.
@@ -28,48 +30,66 @@ enum class SolverBackend { kIpopt, kSlsqp };
 SolverBackend parseSolverBackend(const std::string& name);
 const char* toString(SolverBackend backend);
 
+/// How a solve ended, whatever the backend.
+enum class SolverStatus {
+  kConverged,         ///< a local optimum within the tolerances
+  kInfeasible,        ///< the backend found the constraints locally infeasible
+  kIterationLimit,    ///< stopped at the iteration or evaluation limit
+  kTimeLimit,         ///< stopped at the wall-clock limit
+  kCancelled,         ///< the progress callback asked to stop
+  kEvaluationError,   ///< the problem could not be evaluated (e.g. a diverged rollout)
+  kNumericalFailure,  ///< the backend failed (line search, restoration, a singular system)
+  kInvalidProblem,    ///< bad options or problem dimensions
+};
+/// "CONVERGED", "INFEASIBLE", "ITERATION_LIMIT", "TIME_LIMIT", "CANCELLED", "EVALUATION_ERROR",
+/// "NUMERICAL_FAILURE", "INVALID_PROBLEM".
+const char* toString(SolverStatus status);
+
 struct SolverOptions {
-  /// Stop when a feasible step changes f by less than this fraction (SLSQP's only optimality
-  /// test in NLopt, checked after each line search). 1e-10: far below the 0.1 m / 0.1 deg
-  /// terminal tolerances once scaled, so stopping is never premature.
-  double ftol_rel = 1e-10;
-  double ftol_abs = 0.0;
-  /// Stop when a feasible step moves every variable by less than this fraction.
-  double xtol_rel = 1e-10;
-  /// Feasibility tolerance of each scaled equality / inequality (NLopt counts a point feasible
-  /// within these; the planner re-checks the trajectory itself in physical units).
-  double equality_tolerance = 1e-7;
-  double inequality_tolerance = 1e-9;
-  /// Largest scaled violation (maxViolation) at which the final SQP iterate is returned. NLopt
-  /// itself returns the best point within the tolerances above, which from a feasible start is the
-  /// start point however far SQP went (nlopt 2.7.1, slsqp.c): the wrapper returns the last major
-  /// iterate instead when it is within this violation and its objective is no worse than NLopt's
-  /// pick, and the planner's feasibility polish closes the remaining gap. 1e-4: 10 cm of terminal
-  /// position, 1e-4 rad of gamma, 1 m of segment continuity; the polish moves such a point by that.
-  double acceptable_violation = 1e-4;
-  int max_evaluations = 5000;
+  /// Relative first-order optimality tolerance (Ipopt `tol`; SLSQP's relative cost change).
+  double optimality_tolerance = 1e-8;
+  /// Largest violation of a (scaled) constraint bound at an accepted solution.
+  double constraint_tolerance = 1e-9;
+  int max_iterations = 3000;
   double max_time_s = 60.0;
-  /// Called after every major iteration; returning false stops the solve (status FORCED_STOP).
+  /// Use the problem's exact Hessian when it has one; otherwise (or false) a limited-memory
+  /// quasi-Newton approximation.
+  bool exact_hessian = true;
+  /// Ipopt only: start the barrier parameter small and the slacks at the given multipliers,
+  /// for a start close to a solution (a replan or a refinement).
+  bool warm_start = false;
+  /// Multipliers for a warm start: of the constraint rows and of the variable bounds (z_l, z_u),
+  /// in SolverResult's convention; each may be empty.
+  Eigen::VectorXd warm_multipliers, warm_lower_multipliers, warm_upper_multipliers;
+  /// Called after every major iteration; returning false stops the solve (kCancelled).
   std::function<bool(const IterationInfo&)> on_iteration;
+  std::string stage;  ///< copied into IterationInfo::stage
 };
 
 struct SolverResult {
-  Eigen::VectorXd z;  ///< the returned point (SolverOptions::acceptable_violation says which)
+  Eigen::VectorXd z;  ///< the returned point
   double objective = 0.0;
-  bool solver_converged = false;  ///< the solver itself reports convergence (not yet verified)
-  int code = 0;                   ///< the library's numeric status
-  std::string status;             ///< e.g. "XTOL_REACHED", "MAXTIME_REACHED"
-  std::string message;            ///< human-readable explanation
-  int iterations = 0;             ///< evaluations with gradients (SLSQP major iterations)
-  int evaluations = 0;            ///< all objective evaluations (incl. line search)
+  double max_violation = 0.0;  ///< of the returned point, scaled units
+  SolverStatus status = SolverStatus::kNumericalFailure;
+  std::string detail;  ///< the backend's own words (e.g. Ipopt's return code), for messages only
+  int iterations = 0;  ///< major iterations
+  int evaluations = 0;  ///< objective evaluations (incl. line search)
   double solve_time_s = 0.0;
+  /// Multipliers of the constraint rows and of the variable bounds (z_l, z_u >= 0), when the
+  /// backend returns them (Ipopt does; empty otherwise). Sign: the Lagrangian is
+  /// f + lambda^T c - z_l^T (z - l) + z_u^T (z - u).
+  Eigen::VectorXd constraint_multipliers, lower_bound_multipliers, upper_bound_multipliers;
+  bool converged() const { return status == SolverStatus::kConverged; }
 };
 
 class NlpSolver {
  public:
   virtual ~NlpSolver() = default;
   virtual SolverResult solve(NlpProblem& problem, const Eigen::VectorXd& z0, const SolverOptions& options) = 0;
-  virtual std::string name() const = 0;
+  virtual SolverBackend backend() const = 0;
 };
+
+/// The backend of that name (each lives in its own file: ipopt_solver.cpp, slsqp_solver.cpp).
+std::unique_ptr<NlpSolver> makeSolver(SolverBackend backend);
 
 }  // namespace ascent_planner

@@ -1,28 +1,30 @@
 /// @file optimality_check.h
-/// @brief First-order (KKT) check of a solver's answer, independent of the solver.
+/// @brief First-order (KKT) check of a solver's answer: a feasible point is not always an optimal
+///        one, and a solver that stops on a stalled line search can look converged.
 #pragma once
 
 #include <Eigen/Core>
 
 #include "ascent_planner/nlp/nlp_problem.h"
+#include "ascent_planner/nlp/nlp_solver.h"
 
 namespace ascent_planner {
 
 struct OptimalityReport {
-  /// ||grad f + A^T lambda|| / ||grad f|| over the free variables, with lambda the least-squares
-  /// multipliers of the equalities and of the inequalities within `active_tol` of their bound.
+  /// ||grad f + J^T lambda - z_l + z_u|| / ||grad f||: with the backend's multipliers when it
+  /// returned them, else with the least-squares multipliers of the rows and bounds within
+  /// `active_tol` of their bounds.
   double stationarity = 0.0;
-  /// Largest multiplier of an active inequality with the wrong sign (should be >= 0), relative.
+  /// Largest multiplier of an active inequality or bound with the sign that would let the cost
+  /// fall by leaving it, relative to the largest multiplier (0 at a KKT point).
   double wrong_sign = 0.0;
-  /// Largest component of the Lagrangian gradient that points out of an active bound (a variable
-  /// at its upper bound whose decrease would lower the Lagrangian), relative to ||grad f||.
-  double bound_sign = 0.0;
-  int active_inequalities = 0;
-  int free_variables = 0;
+  int active_rows = 0;
+  bool backend_multipliers = false;
 };
 
-/// A point where SLSQP stops because its line searches no longer make progress looks converged to
-/// NLopt (the cost stopped changing) but is not a KKT point; this tells them apart.
-OptimalityReport checkOptimality(NlpProblem& problem, const Eigen::VectorXd& z, double active_tol = 1e-6);
+/// @param result the solve that produced z (its multipliers are used when present and sized), or
+///        nullptr for the least-squares estimate.
+OptimalityReport checkOptimality(NlpProblem& problem, const Eigen::VectorXd& z, const SolverResult* result = nullptr,
+                                 double active_tol = 1e-6);
 
 }  // namespace ascent_planner

@@ -6,12 +6,15 @@
 
 namespace ascent_planner {
 
-/// Wraps NLOPT_LD_SLSQP. NLopt's headers and C trampolines stay in slsqp_solver.cpp; exceptions
-/// thrown by the problem are caught there and reported as status "FAILURE" with their message.
+/// NLOPT_LD_SLSQP on a dense copy of the sparse problem: rows with c_l = c_u become equalities,
+/// every finite bound of the other rows a one-sided inequality. SLSQP is dense (O(n^3) per
+/// iteration in its least-squares subproblem), so it suits problems of a few hundred rows.
+/// NLopt 2.7.1 reports FTOL_REACHED at infeasible points: the result is kConverged only when the
+/// returned point is also within SolverOptions::constraint_tolerance (times a small factor).
 class SlsqpSolver final : public NlpSolver {
  public:
   SolverResult solve(NlpProblem& problem, const Eigen::VectorXd& z0, const SolverOptions& options) override;
-  std::string name() const override { return "nlopt_slsqp"; }
+  SolverBackend backend() const override { return SolverBackend::kSlsqp; }
 };
 
 }  // namespace ascent_planner

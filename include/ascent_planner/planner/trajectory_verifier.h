@@ -1,6 +1,7 @@
 /// @file trajectory_verifier.h
 /// @brief Independent re-check of a plan: re-integrates the control schedule and tests Eqs. 25-26
-///        at every step in physical units. NLopt's own status is never trusted alone.
+///        at every step in physical units, evaluating the same constraint set as the
+///        transcription. A solver's own status is never trusted alone.
 #pragma once
 
 #include <string>

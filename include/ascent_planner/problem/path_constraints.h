@@ -1,9 +1,9 @@
 /// @file path_constraints.h
-/// @brief The path constraints of Eq. 26 (plus the optional gamma and power limits) as a list of
-///        one-sided functions g(x, u) <= 0, shared by the transcription and the verifier.
+/// @brief The path constraints of Eq. 26 (plus the optional flight-path-angle and power limits of
+///        MODEL-NOTES) and the control bounds: the one definition the transcription and the
+///        verifier both evaluate.
 #pragma once
 
-#include <string>
 #include <vector>
 
 #include "ascent_planner/common/types.h"
@@ -12,27 +12,40 @@
 
 namespace ascent_planner {
 
-/// State path constraints; control bounds (C_I,7-12) are simple bounds on the node values, and
-/// because controls are linear between nodes they hold at every step.
-enum class PathConstraint {
-  kAltitudeMin,  ///< C_I,1  h_min - h
-  kAltitudeMax,  ///< C_I,2  h - h_max
-  kSpeedMin,     ///< C_I,3  V_min - V
-  kSpeedMax,     ///< C_I,4  V - V_max
-  kDescentRate,  ///< C_I,5  -hdot - hdot_max
-  kClimbRate,    ///< C_I,6  hdot - hdot_max
-  kNorthMin,     ///< C_I,13
-  kNorthMax,     ///< C_I,14
-  kEastMin,      ///< C_I,15
-  kEastMax,      ///< C_I,16
-  kGammaMax,     ///< gamma - gamma_max (option)
-  kGammaMin,     ///< -gamma_max - gamma (option)
-  kPowerMax,     ///< T V - P_max (option)
+/// The quantity a path constraint bounds.
+enum class PathQuantity {
+  kAltitude,   ///< C_I,1-2: h above the site, from the ground to the ceiling minus the site elevation
+  kSpeed,      ///< C_I,3-4: V
+  kClimbRate,  ///< C_I,5-6: hdot = V sin(gamma) (Eq. 4)
+  kNorth,      ///< C_I,13-14: x
+  kEast,       ///< C_I,15-16: y
+  kGamma,      ///< |gamma| <= gamma_max, the thrust model's domain (scenario option)
+  kPower,      ///< T V = Tr T_max(h, gamma) V <= P eta_p eta_m (scenario option)
 };
 
-const char* name(PathConstraint c);
+/// lower <= g(x, u) <= upper along the whole path (+-infinity for an open side).
+struct PathConstraint {
+  PathQuantity quantity;
+  double lower, upper;     ///< SI units
+  double scale;            ///< the NLP row is g / scale, O(1) for every quantity
+  double unit;             ///< violations are reported in this unit (1 m, m/s, rad; P_max for power)
+  const char* lower_name;  ///< the name a violation of the lower side reports, e.g. "altitude_min"
+  const char* upper_name;
+  /// The state component g is (g = x(state_index)), or -1 when g is a nonlinear function of x and u.
+  int state_index = -1;
+  bool control_dependent = false;  ///< g depends on u (the power bound, through Tr)
+};
 
-/// Value g (SI units: m, m/s, rad, W; <= 0 feasible) and its gradient in x and u.
+/// lower <= u(index) <= upper; controls are linear between nodes, so bounds at the nodes hold
+/// at every step (C_I,7-12).
+struct ControlBound {
+  int index;
+  double lower, upper;
+  const char* lower_name;
+  const char* upper_name;
+};
+
+/// Value of g (SI units) and its gradient in x and u.
 struct ConstraintValue {
   double value = 0.0;
   Eigen::Matrix<double, 1, kStateDim> dx = Eigen::Matrix<double, 1, kStateDim>::Zero();
@@ -42,15 +55,19 @@ struct ConstraintValue {
 class PathConstraintSet {
  public:
   PathConstraintSet(const Scenario& scenario, const AirshipDynamics& model);
-  const std::vector<PathConstraint>& active() const { return active_; }
-  /// Natural scale of each constraint (divides g in the NLP so that all are O(1)).
-  double scale(PathConstraint c) const;
-  ConstraintValue evaluate(PathConstraint c, const State& x, const Control& u, bool with_gradient) const;
+  const std::vector<PathConstraint>& constraints() const { return constraints_; }
+  const std::vector<ControlBound>& controlBounds() const { return controls_; }
+  /// g(x, u), and its gradient when asked.
+  ConstraintValue evaluate(const PathConstraint& c, const State& x, const Control& u, bool gradient) const;
 
  private:
-  ConstraintBounds b_;
   const AirshipDynamics* model_;
-  std::vector<PathConstraint> active_;
+  std::vector<PathConstraint> constraints_;
+  std::vector<ControlBound> controls_;
 };
+
+/// How far g lies outside [lower, upper], in the constraint's unit (<= 0: satisfied), and which
+/// side: `name` is set to lower_name or upper_name.
+double violation(const PathConstraint& c, double g, const char** name);
 
 }  // namespace ascent_planner

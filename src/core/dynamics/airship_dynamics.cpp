@@ -1,4 +1,6 @@
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -48,23 +50,80 @@ void validate(const ModelParameters& p) {
   requirePositive(p.atmosphere.gravity_mps2, "atmosphere.gravity_mps2");
 }
 
-AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
-    : AirshipDynamics(p, std::move(wind), nullptr) {}
+struct AirshipDynamics::ThrustTables {
+  ModelParameters parameters;
+  ThrustModel model;
+  std::once_flag extended_once;
+  std::unique_ptr<ThrustModel> extended;
+  explicit ThrustTables(const ModelParameters& p)
+      : parameters(p), model(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table) {}
+  const ThrustModel& extendedModel() {
+    std::call_once(extended_once, [this] {
+      ThrustTableParameters g = parameters.thrust_table;
+      g.gamma_min_deg -= 3.0;
+      g.gamma_max_deg += 3.0;
+      g.altitude_min_m -= 2000.0;
+      const ModelParameters& p = parameters;
+      extended = std::make_unique<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), g);
+    });
+    return *extended;
+  }
+};
 
-AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<const ThrustModel> thrust)
+namespace {
+
+/// A wind continued below the ground by its second-order Taylor expansion at h = 0 (the models
+/// hold their value there, a kink the optimizer would sit on).
+class GroundExtendedWind final : public WindModel {
+ public:
+  explicit GroundExtendedWind(WindModelPtr base) : base_(std::move(base)), at0_(base_->at(0.0)) {
+    // The one-sided derivatives from above (a table evaluated exactly at its first level holds).
+    const WindSample above = base_->at(1e-6);
+    at0_.deast_dh = above.deast_dh;
+    at0_.dnorth_dh = above.dnorth_dh;
+    at0_.d2east_dh2 = above.d2east_dh2;
+    at0_.d2north_dh2 = above.d2north_dh2;
+  }
+  WindSample at(double h) const override {
+    if (h >= 0.0) return base_->at(h);
+    WindSample s = at0_;
+    s.east_mps += h * (at0_.deast_dh + 0.5 * h * at0_.d2east_dh2);
+    s.north_mps += h * (at0_.dnorth_dh + 0.5 * h * at0_.d2north_dh2);
+    s.deast_dh += h * at0_.d2east_dh2;
+    s.dnorth_dh += h * at0_.d2north_dh2;
+    return s;
+  }
+  std::string name() const override { return base_->name(); }
+
+ private:
+  WindModelPtr base_;
+  WindSample at0_;
+};
+
+}  // namespace
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
+    : AirshipDynamics(p, std::move(wind), nullptr, false) {}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<ThrustTables> tables,
+                                 bool extended)
     : parameters_(p),
       atmosphere_(p.atmosphere),
       aero_(p.aerodynamics, p.airship.volume_m3),
       mass_(p.airship),
-      thrust_(std::move(thrust)),
+      tables_(std::move(tables)),
       wind_(wind ? std::move(wind) : std::make_shared<CalmWind>()) {
   validate(p);
-  if (!thrust_)
-    thrust_ = std::make_shared<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table);
+  if (!tables_) tables_ = std::make_shared<ThrustTables>(p);
+  thrust_ = extended ? &tables_->extendedModel() : &tables_->model;
 }
 
 AirshipDynamics AirshipDynamics::withWind(WindModelPtr wind) const {
-  return AirshipDynamics(parameters_, std::move(wind), thrust_);
+  return AirshipDynamics(parameters_, std::move(wind), tables_, thrust_ != &tables_->model);
+}
+
+AirshipDynamics AirshipDynamics::forOptimization() const {
+  return AirshipDynamics(parameters_, std::make_shared<GroundExtendedWind>(wind_), tables_, true);
 }
 
 State AirshipDynamics::rates(const State& x, const Control& u) const {

@@ -5,76 +5,102 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 
 namespace ascent_planner {
 
+namespace {
+
+/// Minimum-norm dz over the free columns with J_rows dz = rhs (regularized normal equations).
+/// Returns false when the factorization fails.
+bool leastNormStep(const SparseMatrixRM& J, const std::vector<int>& rows, const Eigen::VectorXd& rhs,
+                   const std::vector<char>& fixed, Eigen::VectorXd& dz) {
+  const int n = static_cast<int>(J.cols()), m = static_cast<int>(rows.size());
+  std::vector<Eigen::Triplet<double>> t;
+  for (int k = 0; k < m; ++k)
+    for (SparseMatrixRM::InnerIterator it(J, rows[k]); it; ++it)
+      if (!fixed[it.col()]) t.emplace_back(k, static_cast<int>(it.col()), it.value());
+  Eigen::SparseMatrix<double> A(m, n);  // column-major for A A^T
+  A.setFromTriplets(t.begin(), t.end());
+  Eigen::SparseMatrix<double> N = A * A.transpose();
+  // Rows riding a bound at consecutive steps are nearly dependent: a tiny ridge keeps the
+  // factorization definite without changing a well-posed step.
+  double diag = 0.0;
+  for (int k = 0; k < m; ++k) diag = std::max(diag, N.coeff(k, k));
+  for (int k = 0; k < m; ++k) N.coeffRef(k, k) += 1e-12 * std::max(diag, 1.0);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd y = ldlt.solve(rhs);
+  if (ldlt.info() != Eigen::Success || !y.allFinite()) return false;
+  dz = A.transpose() * y;
+  return true;
+}
+
+}  // namespace
+
 PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double tol, int max_it) {
   PolishResult r;
-  r.z = z0;
-  const Eigen::VectorXd lb = p.lowerBounds(), ub = p.upperBounds();
-  NlpEvaluation e;
-  p.evaluate(r.z, true, e);
-  r.initial_violation = r.final_violation = maxViolation(e);
+  const Eigen::VectorXd zl = p.variableLower(), zu = p.variableUpper();
+  const Eigen::VectorXd cl = p.constraintLower(), cu = p.constraintUpper();
+  const int n = p.numVariables(), m = p.numConstraints();
+  r.z = z0.cwiseMax(zl).cwiseMin(zu);
+  NlpData d = p.createData(), trial = p.createData();
+  p.evaluate(r.z, true, d);
+  r.initial_violation = r.final_violation = maxViolation(p, d);
   for (r.iterations = 0; r.iterations < max_it && r.final_violation > tol; ++r.iterations) {
-    // The least-norm step dz with c_E + A_E dz = 0, g_i + A_i dz <= 0 and lb <= z + dz <= ub, by
-    // an active-set iteration: start with the violated inequalities as equalities (g_i + A_i dz =
-    // 0) and every variable free; while the linearized step would push another inequality over its
-    // bound it joins the set, and a variable the step would push out of its box is fixed at that
-    // bound. Inequalities that are merely near their bound stay free to move inward.
-    const int n = p.numVariables(), me = static_cast<int>(e.equalities.size());
-    std::vector<char> in_set(e.inequalities.size(), 0);
-    for (int i = 0; i < e.inequalities.size(); ++i) in_set[i] = e.inequalities(i) > 0.0;
-    Eigen::VectorXd fixed = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
-    Eigen::VectorXd dz = Eigen::VectorXd::Zero(n);
+    const SparseMatrixRM J = jacobianMatrix(p, d);
+    // Target of each row in the set: its bound (equalities, violated rows, rows the step crosses).
+    Eigen::VectorXd target = Eigen::VectorXd::Constant(m, std::numeric_limits<double>::quiet_NaN());
+    for (int i = 0; i < m; ++i) {
+      if (cl(i) == cu(i) || d.constraints(i) < cl(i))
+        target(i) = cl(i);
+      else if (d.constraints(i) > cu(i))
+        target(i) = cu(i);
+    }
+    std::vector<char> fixed(n, 0);
+    Eigen::VectorXd dz = Eigen::VectorXd::Zero(n), fixed_step = Eigen::VectorXd::Zero(n);
+    bool solved = false;
     for (int inner = 0; inner < 20; ++inner) {
-      std::vector<int> rows, cols;
-      for (int i = 0; i < e.inequalities.size(); ++i)
-        if (in_set[i]) rows.push_back(i);
-      for (int j = 0; j < n; ++j)
-        if (std::isnan(fixed(j))) cols.push_back(j);
-      const int mi = static_cast<int>(rows.size());
-      Eigen::MatrixXd A(me + mi, n);
-      Eigen::VectorXd c(me + mi);
-      A.topRows(me) = e.equality_jacobian;
-      c.head(me) = e.equalities;
-      for (int k = 0; k < mi; ++k) {
-        A.row(me + k) = e.inequality_jacobian.row(rows[k]);
-        c(me + k) = e.inequalities(rows[k]);
-      }
-      Eigen::MatrixXd Af(me + mi, static_cast<int>(cols.size()));
-      for (int j = 0; j < n; ++j)
-        if (!std::isnan(fixed(j))) c += A.col(j) * fixed(j);
-      for (std::size_t k = 0; k < cols.size(); ++k) Af.col(static_cast<int>(k)) = A.col(cols[k]);
-      if (Af.cols() == 0 || Af.rows() == 0 || !Af.allFinite() || !c.allFinite()) break;  // nothing to move
-      const Eigen::VectorXd df = -Af.completeOrthogonalDecomposition().solve(c);
-      for (int j = 0; j < n; ++j) dz(j) = std::isnan(fixed(j)) ? 0.0 : fixed(j);
-      for (std::size_t k = 0; k < cols.size(); ++k) dz(cols[k]) = df(static_cast<int>(k));
+      std::vector<int> rows;
+      for (int i = 0; i < m; ++i)
+        if (!std::isnan(target(i))) rows.push_back(i);
+      if (rows.empty()) break;
+      Eigen::VectorXd rhs(rows.size());
+      const Eigen::VectorXd moved = J * fixed_step;  // what the fixed variables already do
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        rhs(k) = target(rows[k]) - d.constraints(rows[k]) - moved(rows[k]);
+      Eigen::VectorXd free_step;
+      if (!leastNormStep(J, rows, rhs, fixed, free_step)) break;
+      dz = fixed_step + free_step;
+      solved = true;
       bool changed = false;
       for (int j = 0; j < n; ++j)
-        if (std::isnan(fixed(j)) && (r.z(j) + dz(j) < lb(j) || r.z(j) + dz(j) > ub(j))) {
-          fixed(j) = (r.z(j) + dz(j) < lb(j) ? lb(j) : ub(j)) - r.z(j);
+        if (!fixed[j] && (r.z(j) + dz(j) < zl(j) || r.z(j) + dz(j) > zu(j))) {
+          fixed[j] = 1;
+          fixed_step(j) = (r.z(j) + dz(j) < zl(j) ? zl(j) : zu(j)) - r.z(j);
           changed = true;
         }
-      const Eigen::VectorXd predicted = e.inequalities + e.inequality_jacobian * dz;
-      for (int i = 0; i < predicted.size(); ++i)
-        if (!in_set[i] && predicted(i) > 0.0) in_set[i] = 1, changed = true;
+      const Eigen::VectorXd predicted = d.constraints + J * dz;
+      for (int i = 0; i < m; ++i)
+        if (std::isnan(target(i)) && (predicted(i) > cu(i) || predicted(i) < cl(i))) {
+          target(i) = predicted(i) > cu(i) ? cu(i) : cl(i);
+          changed = true;
+        }
       if (!changed) break;
     }
-    double step = 1.0;
+    if (!solved) break;
     bool improved = false;
-    for (int ls = 0; ls < 12; ++ls, step *= 0.5) {
-      const Eigen::VectorXd zt = (r.z + step * dz).cwiseMax(lb).cwiseMin(ub);
-      NlpEvaluation et;
+    for (double step = 1.0; step > 1e-3; step *= 0.5) {
+      const Eigen::VectorXd zt = (r.z + step * dz).cwiseMax(zl).cwiseMin(zu);
       try {
-        p.evaluate(zt, true, et);
+        p.evaluate(zt, true, trial);
       } catch (const std::exception&) {
         continue;
       }
-      const double v = maxViolation(et);
+      const double v = maxViolation(p, trial);
       if (v < r.final_violation) {
         r.z = zt;
-        e = et;
+        std::swap(d, trial);
         r.final_violation = v;
         improved = true;
         break;

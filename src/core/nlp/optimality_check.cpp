@@ -1,60 +1,79 @@
 #include "ascent_planner/nlp/optimality_check.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
-#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 
 namespace ascent_planner {
 
-OptimalityReport checkOptimality(NlpProblem& p, const Eigen::VectorXd& z, double active_tol) {
+OptimalityReport checkOptimality(NlpProblem& p, const Eigen::VectorXd& z, const SolverResult* res, double active_tol) {
   OptimalityReport r;
-  NlpEvaluation e;
-  p.evaluate(z, true, e);
-  const Eigen::VectorXd lb = p.lowerBounds(), ub = p.upperBounds();
-  const int n = p.numVariables();
-  // Variables at a bound: their gradient component is balanced by the bound's multiplier; keep
-  // only the free ones (and those at a bound whose gradient pushes inward would be a violation,
-  // which the least-squares residual of the free part does not see; SLSQP handles bounds exactly).
-  std::vector<int> free;
-  for (int j = 0; j < n; ++j) {
-    const bool at_lb = z(j) <= lb(j) + 1e-9, at_ub = z(j) >= ub(j) - 1e-9;
-    if (!at_lb && !at_ub) free.push_back(j);
+  NlpData d = p.createData();
+  p.evaluate(z, true, d);
+  const SparseMatrixRM J = jacobianMatrix(p, d);
+  const Eigen::VectorXd zl = p.variableLower(), zu = p.variableUpper();
+  const Eigen::VectorXd cl = p.constraintLower(), cu = p.constraintUpper();
+  const int n = p.numVariables(), m = p.numConstraints();
+  const double gn = std::max(d.gradient.norm(), 1e-300);
+  // Sign of each row's activity: +1 at its upper bound, -1 at its lower bound, 0 inactive; 2 for
+  // an equality (either sign).
+  std::vector<int> side(m, 0);
+  for (int i = 0; i < m; ++i) {
+    if (cl(i) == cu(i))
+      side[i] = 2;
+    else if (d.constraints(i) > cu(i) - active_tol)
+      side[i] = 1;
+    else if (d.constraints(i) < cl(i) + active_tol)
+      side[i] = -1;
+    if (side[i] != 0) ++r.active_rows;
   }
-  std::vector<int> act;
-  for (int i = 0; i < e.inequalities.size(); ++i)
-    if (e.inequalities(i) > -active_tol) act.push_back(i);
-  r.active_inequalities = static_cast<int>(act.size());
-  r.free_variables = static_cast<int>(free.size());
-  const int me = static_cast<int>(e.equalities.size()), m = me + static_cast<int>(act.size());
-  Eigen::MatrixXd At(free.size(), m);
-  Eigen::VectorXd g(free.size());
-  for (std::size_t k = 0; k < free.size(); ++k) {
-    g(k) = e.gradient(free[k]);
-    for (int i = 0; i < me; ++i) At(k, i) = e.equality_jacobian(i, free[k]);
-    for (std::size_t i = 0; i < act.size(); ++i) At(k, me + i) = e.inequality_jacobian(act[i], free[k]);
-  }
-  const double gn = std::max(g.norm(), 1e-300);
-  if (m == 0) {
-    r.stationarity = g.norm() / gn;
-    return r;
-  }
-  const Eigen::VectorXd lambda = At.completeOrthogonalDecomposition().solve(-g);
-  r.stationarity = (g + At * lambda).norm() / gn;
-  // The same multipliers on the variables held at a bound: the Lagrangian gradient must point
-  // into the bound (<= 0 at an upper bound, >= 0 at a lower one).
-  Eigen::MatrixXd Afull(m, n);
-  Afull.topRows(me) = e.equality_jacobian;
-  for (std::size_t i = 0; i < act.size(); ++i) Afull.row(me + i) = e.inequality_jacobian.row(act[i]);
-  const Eigen::VectorXd lg = e.gradient + Afull.transpose() * lambda;
-  for (int j = 0; j < n; ++j) {
-    if (z(j) >= ub(j) - 1e-9)
-      r.bound_sign = std::max(r.bound_sign, lg(j) / gn);
-    else if (z(j) <= lb(j) + 1e-9)
-      r.bound_sign = std::max(r.bound_sign, -lg(j) / gn);
+  Eigen::VectorXd lambda;
+  const bool have = res && res->constraint_multipliers.size() == m && res->lower_bound_multipliers.size() == n &&
+                    res->upper_bound_multipliers.size() == n;
+  if (have) {
+    r.backend_multipliers = true;
+    lambda = res->constraint_multipliers;
+    const Eigen::VectorXd lg =
+        d.gradient + J.transpose() * lambda - res->lower_bound_multipliers + res->upper_bound_multipliers;
+    r.stationarity = lg.norm() / gn;
+  } else {
+    // Least-squares multipliers of the active rows over the variables not held at a bound (those
+    // components are taken up by the bounds' own multipliers).
+    std::vector<int> rows;
+    for (int i = 0; i < m; ++i)
+      if (side[i] != 0) rows.push_back(i);
+    std::vector<char> free(n, 1);
+    for (int j = 0; j < n; ++j) free[j] = !(z(j) <= zl(j) + 1e-9 || z(j) >= zu(j) - 1e-9);
+    Eigen::VectorXd g = d.gradient;
+    for (int j = 0; j < n; ++j)
+      if (!free[j]) g(j) = 0.0;
+    lambda.setZero(m);
+    if (!rows.empty()) {
+      std::vector<Eigen::Triplet<double>> t;
+      for (std::size_t k = 0; k < rows.size(); ++k)
+        for (SparseMatrixRM::InnerIterator it(J, rows[k]); it; ++it)
+          if (free[it.col()]) t.emplace_back(static_cast<int>(k), static_cast<int>(it.col()), it.value());
+      Eigen::SparseMatrix<double> A(static_cast<int>(rows.size()), n);
+      A.setFromTriplets(t.begin(), t.end());
+      Eigen::SparseMatrix<double> N = A * A.transpose();
+      double diag = 0.0;
+      for (int k = 0; k < N.rows(); ++k) diag = std::max(diag, N.coeff(k, k));
+      for (int k = 0; k < N.rows(); ++k) N.coeffRef(k, k) += 1e-10 * std::max(diag, 1e-300);
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+      const Eigen::VectorXd y = ldlt.solve(-(A * g));
+      if (ldlt.info() == Eigen::Success && y.allFinite())
+        for (std::size_t k = 0; k < rows.size(); ++k) lambda(rows[k]) = y(k);
+    }
+    Eigen::VectorXd lg = d.gradient + J.transpose() * lambda;
+    for (int j = 0; j < n; ++j)
+      if (!free[j]) lg(j) = 0.0;
+    r.stationarity = lg.norm() / gn;
   }
   const double lmax = std::max(lambda.cwiseAbs().maxCoeff(), 1e-300);
-  for (std::size_t i = 0; i < act.size(); ++i) r.wrong_sign = std::max(r.wrong_sign, -lambda(me + i) / lmax);
+  for (int i = 0; i < m; ++i)
+    if (side[i] == 1 || side[i] == -1) r.wrong_sign = std::max(r.wrong_sign, -side[i] * lambda(i) / lmax);
   return r;
 }
 

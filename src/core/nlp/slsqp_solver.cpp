@@ -3,10 +3,11 @@
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <stdexcept>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -14,91 +15,105 @@ namespace ascent_planner {
 
 namespace {
 
+/// Largest scaled violation at which a point NLopt calls converged counts as converged: the
+/// planner's feasibility polish closes such a gap (SLSQP's own feasibility test is per row).
+constexpr double kAcceptableViolation = 1e-4;
+
+/// The sparse problem as NLopt sees it: the equality rows and the one-sided inequality rows
+/// (sign * (c - bound) <= 0), evaluated once per point and served to every callback.
 struct Context {
   NlpProblem* problem = nullptr;
   const SolverOptions* options = nullptr;
-  NlpEvaluation eval;
-  Eigen::VectorXd z_cached;
+  NlpData data;
+  Eigen::MatrixXd jac;  ///< dense Jacobian of the last evaluation with derivatives
+  Eigen::VectorXd lo, hi, z_cached;
+  std::vector<int> eq_rows, in_rows;
+  std::vector<double> in_sign;  ///< +1: c - hi <= 0; -1: lo - c <= 0
   bool valid = false;
   int iterations = 0, evaluations = 0;
   std::chrono::steady_clock::time_point start;
   std::string error;
+  bool cancelled = false;
   nlopt_opt opt = nullptr;
-  /// The last major iterate (an evaluation with gradients) and its scaled violation.
+  /// The last major iterate (an evaluation with gradients), its objective and violation.
   Eigen::VectorXd z_last;
   double f_last = HUGE_VAL, v_last = HUGE_VAL;
 
-  /// Evaluates at z unless the cache already holds it (with gradients when needed). NLopt asks
-  /// for the objective first, then each constraint block at the same point.
-  const NlpEvaluation& at(const double* z, bool need_grad, bool is_objective) {
+  const NlpData& at(const double* z, bool need_grad, bool is_objective) {
     const int n = problem->numVariables();
     Eigen::Map<const Eigen::VectorXd> zm(z, n);
     const bool same = valid && z_cached.size() == n && z_cached == zm;
-    if (!same || (need_grad && !eval.has_gradients)) {
+    if (!same || (need_grad && !data.has_derivatives)) {
       z_cached = zm;
-      problem->evaluate(z_cached, need_grad, eval);
+      valid = false;
+      problem->evaluate(z_cached, need_grad, data);
       valid = true;
       if (is_objective) {
         ++evaluations;
         if (need_grad) ++iterations;
       }
       if (need_grad) {
+        jac = Eigen::MatrixXd(jacobianMatrix(*problem, data));
         z_last = z_cached;
-        f_last = eval.objective;
-        v_last = maxViolation(eval);
-      }
-      if (need_grad && is_objective && options->on_iteration) {
-        IterationInfo info;
-        info.iteration = iterations;
-        info.evaluations = evaluations;
-        info.objective = eval.objective;
-        info.max_violation = maxViolation(eval);
-        info.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (!options->on_iteration(info)) nlopt_force_stop(opt);
+        f_last = data.objective;
+        v_last = maxViolation(*problem, data);
+        if (is_objective && options->on_iteration) {
+          IterationInfo info;
+          info.stage = options->stage;
+          info.iteration = iterations;
+          info.evaluations = evaluations;
+          info.objective = data.objective;
+          info.max_violation = v_last;
+          info.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (!options->on_iteration(info)) {
+            cancelled = true;
+            nlopt_force_stop(opt);
+          }
+        }
       }
     } else if (is_objective) {
       ++evaluations;
     }
-    return eval;
+    return data;
   }
 };
 
-double objectiveTrampoline(unsigned n, const double* z, double* grad, void* data) {
-  auto* c = static_cast<Context*>(data);
+double objectiveTrampoline(unsigned n, const double* z, double* grad, void* p) {
+  auto* c = static_cast<Context*>(p);
   try {
-    const NlpEvaluation& e = c->at(z, grad != nullptr, true);
-    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = e.gradient;
-    return std::isfinite(e.objective) ? e.objective : HUGE_VAL;
+    const NlpData& d = c->at(z, grad != nullptr, true);
+    if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = d.gradient;
+    return std::isfinite(d.objective) ? d.objective : HUGE_VAL;
   } catch (const std::exception& ex) {
     c->error = ex.what();
-  } catch (...) {
-    c->error = "unknown exception in objective";
   }
   nlopt_force_stop(c->opt);
   return HUGE_VAL;
 }
 
 template <bool Equality>
-void constraintTrampoline(unsigned m, double* result, unsigned n, const double* z, double* grad, void* data) {
-  auto* c = static_cast<Context*>(data);
+void constraintTrampoline(unsigned m, double* result, unsigned n, const double* z, double* grad, void* p) {
+  auto* c = static_cast<Context*>(p);
   try {
-    const NlpEvaluation& e = c->at(z, grad != nullptr, false);
-    const Eigen::VectorXd& v = Equality ? e.equalities : e.inequalities;
-    const Eigen::MatrixXd& J = Equality ? e.equality_jacobian : e.inequality_jacobian;
-    Eigen::Map<Eigen::VectorXd>(result, m) = v;
-    // NLopt wants grad[i * n + j] = d c_i / d z_j: row-major m x n.
-    if (grad) Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(grad, m, n) = J;
+    const NlpData& d = c->at(z, grad != nullptr, false);
+    const std::vector<int>& rows = Equality ? c->eq_rows : c->in_rows;
+    for (unsigned k = 0; k < m; ++k) {
+      const int r = rows[k];
+      const double sign = Equality ? 1.0 : c->in_sign[k];
+      const double bound = Equality || sign > 0 ? c->hi(r) : c->lo(r);
+      result[k] = sign * (d.constraints(r) - bound);
+      // NLopt wants grad[k * n + j] = d result_k / d z_j.
+      if (grad) Eigen::Map<Eigen::RowVectorXd>(grad + k * n, n) = sign * c->jac.row(r);
+    }
     return;
   } catch (const std::exception& ex) {
     c->error = ex.what();
-  } catch (...) {
-    c->error = "unknown exception in constraints";
   }
-  for (unsigned i = 0; i < m; ++i) result[i] = HUGE_VAL;
+  for (unsigned k = 0; k < m; ++k) result[k] = HUGE_VAL;
   nlopt_force_stop(c->opt);
 }
 
-std::string statusName(nlopt_result r) {
+const char* nloptName(nlopt_result r) {
   switch (r) {
     case NLOPT_SUCCESS:
       return "SUCCESS";
@@ -123,95 +138,100 @@ std::string statusName(nlopt_result r) {
     case NLOPT_FORCED_STOP:
       return "FORCED_STOP";
     default:
-      return "UNKNOWN(" + std::to_string(static_cast<int>(r)) + ")";
-  }
-}
-
-std::string statusMessage(nlopt_result r) {
-  switch (r) {
-    case NLOPT_FTOL_REACHED:
-      return "feasible and the cost changed by less than ftol";
-    case NLOPT_XTOL_REACHED:
-      return "feasible and the step was smaller than xtol";
-    case NLOPT_SUCCESS:
-      return "converged";
-    case NLOPT_MAXEVAL_REACHED:
-      return "evaluation limit reached before convergence";
-    case NLOPT_MAXTIME_REACHED:
-      return "solve-time limit reached before convergence";
-    case NLOPT_ROUNDOFF_LIMITED:
-      return "line search failed (round-off or an inconsistent linearization)";
-    case NLOPT_FAILURE:
-      return "SLSQP failed (e.g. incompatible linearized constraints)";
-    case NLOPT_FORCED_STOP:
-      return "stopped by request";
-    case NLOPT_INVALID_ARGS:
-      return "invalid arguments";
-    case NLOPT_OUT_OF_MEMORY:
-      return "out of memory";
-    default:
-      return "";
+      return "UNKNOWN";
   }
 }
 
 }  // namespace
 
-SolverBackend parseSolverBackend(const std::string& name) {
-  if (name == "ipopt") return SolverBackend::kIpopt;
-  if (name == "slsqp") return SolverBackend::kSlsqp;
-  throw std::invalid_argument("solver must be 'ipopt' or 'slsqp' (got '" + name + "')");
-}
-
-const char* toString(SolverBackend b) { return b == SolverBackend::kIpopt ? "ipopt" : "slsqp"; }
-
 SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, const SolverOptions& options) {
   SolverResult out;
-  const int n = problem.numVariables(), me = problem.numEqualities(), mi = problem.numInequalities();
+  const int n = problem.numVariables();
   Context ctx;
   ctx.problem = &problem;
   ctx.options = &options;
   ctx.start = std::chrono::steady_clock::now();
+  ctx.data = problem.createData();
+  ctx.lo = problem.constraintLower();
+  ctx.hi = problem.constraintUpper();
+  for (int r = 0; r < problem.numConstraints(); ++r) {
+    if (ctx.lo(r) == ctx.hi(r)) {
+      ctx.eq_rows.push_back(r);
+      continue;
+    }
+    if (std::isfinite(ctx.hi(r))) ctx.in_rows.push_back(r), ctx.in_sign.push_back(1.0);
+    if (std::isfinite(ctx.lo(r))) ctx.in_rows.push_back(r), ctx.in_sign.push_back(-1.0);
+  }
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
   ctx.opt = opt;
-  const Eigen::VectorXd lb = problem.lowerBounds(), ub = problem.upperBounds();
+  const Eigen::VectorXd lb = problem.variableLower(), ub = problem.variableUpper();
   nlopt_set_lower_bounds(opt, lb.data());
   nlopt_set_upper_bounds(opt, ub.data());
   nlopt_set_min_objective(opt, objectiveTrampoline, &ctx);
-  const std::vector<double> tol_e(me, options.equality_tolerance), tol_i(mi, options.inequality_tolerance);
-  if (me > 0) nlopt_add_equality_mconstraint(opt, me, constraintTrampoline<true>, &ctx, tol_e.data());
-  if (mi > 0) nlopt_add_inequality_mconstraint(opt, mi, constraintTrampoline<false>, &ctx, tol_i.data());
-  nlopt_set_ftol_rel(opt, options.ftol_rel);
-  nlopt_set_ftol_abs(opt, options.ftol_abs);
-  nlopt_set_xtol_rel(opt, options.xtol_rel);
-  nlopt_set_maxeval(opt, options.max_evaluations);
+  const std::vector<double> tol_e(ctx.eq_rows.size(), options.constraint_tolerance),
+      tol_i(ctx.in_rows.size(), options.constraint_tolerance);
+  if (!ctx.eq_rows.empty())
+    nlopt_add_equality_mconstraint(opt, static_cast<unsigned>(ctx.eq_rows.size()), constraintTrampoline<true>, &ctx,
+                                   tol_e.data());
+  if (!ctx.in_rows.empty())
+    nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(ctx.in_rows.size()), constraintTrampoline<false>,
+                                     &ctx, tol_i.data());
+  nlopt_set_ftol_rel(opt, options.optimality_tolerance);
+  nlopt_set_xtol_rel(opt, options.optimality_tolerance);
+  nlopt_set_maxeval(opt, options.max_iterations);
   nlopt_set_maxtime(opt, options.max_time_s);
 
-  std::vector<double> z(z0.data(), z0.data() + n);
-  for (int i = 0; i < n; ++i) z[i] = std::min(std::max(z[i], lb(i)), ub(i));  // start inside the box
+  std::vector<double> z(n);
+  for (int i = 0; i < n; ++i) z[i] = std::min(std::max(z0(i), lb(i)), ub(i));  // start inside the box
   double f = HUGE_VAL;
   const nlopt_result r = nlopt_optimize(opt, z.data(), &f);
-  const char* nlopt_msg = nlopt_get_errmsg(opt);
   out.z = Eigen::Map<Eigen::VectorXd>(z.data(), n);
   out.objective = f;
-  // NLopt returns the best point it counts feasible. Started from a feasible point (a warm start,
-  // a polished restart) that is the start itself whenever no later iterate meets the tight
-  // tolerances, however far SQP went. The final SQP iterate is returned instead when it is within
-  // acceptable_violation (the planner's polish closes that gap) and no worse than NLopt's pick.
-  if (ctx.z_last.size() == n && std::isfinite(ctx.f_last) && ctx.v_last <= options.acceptable_violation &&
-      !(ctx.f_last > f)) {
+  // NLopt returns the best point it counts feasible within the per-row tolerances; from a feasible
+  // start that is the start itself whenever no later iterate meets them, however far SQP went
+  // (nlopt 2.7.1, slsqp.c). Return the last major iterate instead when it is nearly feasible and no
+  // worse.
+  if (ctx.z_last.size() == n && std::isfinite(ctx.f_last) && ctx.v_last <= kAcceptableViolation && !(ctx.f_last > f)) {
     out.z = ctx.z_last;
     out.objective = ctx.f_last;
   }
-  out.code = static_cast<int>(r);
-  out.status = statusName(r);
-  out.message = statusMessage(r);
-  if (nlopt_msg && *nlopt_msg) out.message += std::string(" (NLopt: ") + nlopt_msg + ")";
-  if (!ctx.error.empty()) {
-    out.status = "FAILURE";
-    out.message = "problem evaluation failed: " + ctx.error;
+  NlpData d = problem.createData();
+  try {
+    problem.evaluate(out.z, false, d);
+    out.max_violation = maxViolation(problem, d);
+  } catch (const std::exception&) {
+    out.max_violation = std::numeric_limits<double>::infinity();
   }
-  out.solver_converged =
-      ctx.error.empty() && (r == NLOPT_SUCCESS || r == NLOPT_FTOL_REACHED || r == NLOPT_XTOL_REACHED);
+  out.detail = std::string("NLopt ") + nloptName(r);
+  if (const char* msg = nlopt_get_errmsg(opt); msg && *msg) out.detail += std::string(": ") + msg;
+  switch (r) {
+    case NLOPT_SUCCESS:
+    case NLOPT_FTOL_REACHED:
+    case NLOPT_XTOL_REACHED:
+    case NLOPT_STOPVAL_REACHED:
+      out.status = out.max_violation <= kAcceptableViolation ? SolverStatus::kConverged : SolverStatus::kNumericalFailure;
+      if (out.status != SolverStatus::kConverged) out.detail += " at an infeasible point";
+      break;
+    case NLOPT_MAXEVAL_REACHED:
+      out.status = SolverStatus::kIterationLimit;
+      break;
+    case NLOPT_MAXTIME_REACHED:
+      out.status = SolverStatus::kTimeLimit;
+      break;
+    case NLOPT_FORCED_STOP:
+      out.status = ctx.cancelled ? SolverStatus::kCancelled : SolverStatus::kEvaluationError;
+      break;
+    case NLOPT_INVALID_ARGS:
+      out.status = SolverStatus::kInvalidProblem;
+      break;
+    default:
+      out.status = SolverStatus::kNumericalFailure;
+      break;
+  }
+  if (!ctx.error.empty()) {
+    out.status = SolverStatus::kEvaluationError;
+    out.detail += " (evaluation failed: " + ctx.error + ")";
+  }
   out.iterations = ctx.iterations;
   out.evaluations = ctx.evaluations;
   out.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ctx.start).count();

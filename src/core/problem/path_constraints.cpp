@@ -1,134 +1,67 @@
-#include <cmath>
-
 #include "ascent_planner/problem/path_constraints.h"
+
+#include <cmath>
+#include <limits>
 
 namespace ascent_planner {
 
-const char* name(PathConstraint c) {
-  switch (c) {
-    case PathConstraint::kAltitudeMin:
-      return "altitude_min";
-    case PathConstraint::kAltitudeMax:
-      return "altitude_max";
-    case PathConstraint::kSpeedMin:
-      return "speed_min";
-    case PathConstraint::kSpeedMax:
-      return "speed_max";
-    case PathConstraint::kDescentRate:
-      return "descent_rate";
-    case PathConstraint::kClimbRate:
-      return "climb_rate";
-    case PathConstraint::kNorthMin:
-      return "north_min";
-    case PathConstraint::kNorthMax:
-      return "north_max";
-    case PathConstraint::kEastMin:
-      return "east_min";
-    case PathConstraint::kEastMax:
-      return "east_max";
-    case PathConstraint::kGammaMax:
-      return "gamma_max";
-    case PathConstraint::kGammaMin:
-      return "gamma_min";
-    case PathConstraint::kPowerMax:
-      return "power_max";
-  }
-  return "?";
+PathConstraintSet::PathConstraintSet(const Scenario& s, const AirshipDynamics& model) : model_(&model) {
+  const ConstraintBounds& b = s.bounds;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // The ceiling is a pressure altitude above sea level; planner altitudes are above the site.
+  constraints_ = {
+      {PathQuantity::kAltitude, b.altitude_min_m, b.altitude_max_m - s.site_elevation_m, 1000.0, 1.0, "altitude_min",
+       "altitude_max", kAltitude},
+      {PathQuantity::kSpeed, b.speed_min_mps, b.speed_max_mps, 10.0, 1.0, "speed_min", "speed_max", kSpeed},
+      {PathQuantity::kClimbRate, -b.climb_rate_max_mps, b.climb_rate_max_mps, 1.0, 1.0, "climb_rate", "climb_rate", -1},
+      {PathQuantity::kNorth, b.north_min_m, b.north_max_m, 1.0e4, 1.0, "north_min", "north_max", kNorth},
+      {PathQuantity::kEast, b.east_min_m, b.east_max_m, 1.0e4, 1.0, "east_min", "east_max", kEast},
+  };
+  if (s.gamma_limit)
+    constraints_.push_back(
+        {PathQuantity::kGamma, -b.gamma_max_rad, b.gamma_max_rad, 0.1, 1.0, "gamma_limit", "gamma_limit", kGamma});
+  if (s.power_limit)
+    constraints_.push_back({PathQuantity::kPower, -inf, b.propulsive_power_max_w, b.propulsive_power_max_w,
+                            b.propulsive_power_max_w, "power_limit", "power_limit", -1, true});
+  controls_ = {{kThrottle, b.throttle_min, b.throttle_max, "throttle_min", "throttle_max"},
+               {kAlpha, -b.alpha_max_rad, b.alpha_max_rad, "alpha_limit", "alpha_limit"},
+               {kBank, -b.bank_max_rad, b.bank_max_rad, "bank_limit", "bank_limit"}};
 }
 
-PathConstraintSet::PathConstraintSet(const Scenario& s, const AirshipDynamics& model) : b_(s.bounds), model_(&model) {
-  active_ = {PathConstraint::kAltitudeMin, PathConstraint::kAltitudeMax, PathConstraint::kSpeedMin,
-             PathConstraint::kSpeedMax,    PathConstraint::kDescentRate, PathConstraint::kClimbRate,
-             PathConstraint::kNorthMin,    PathConstraint::kNorthMax,    PathConstraint::kEastMin,
-             PathConstraint::kEastMax};
-  if (s.gamma_limit) {
-    active_.push_back(PathConstraint::kGammaMax);
-    active_.push_back(PathConstraint::kGammaMin);
-  }
-  if (s.power_limit) active_.push_back(PathConstraint::kPowerMax);
-}
-
-double PathConstraintSet::scale(PathConstraint c) const {
-  switch (c) {
-    case PathConstraint::kAltitudeMin:
-    case PathConstraint::kAltitudeMax:
-      return 1000.0;
-    case PathConstraint::kSpeedMin:
-    case PathConstraint::kSpeedMax:
-      return 10.0;
-    case PathConstraint::kDescentRate:
-    case PathConstraint::kClimbRate:
-      return 1.0;
-    case PathConstraint::kNorthMin:
-    case PathConstraint::kNorthMax:
-    case PathConstraint::kEastMin:
-    case PathConstraint::kEastMax:
-      return 1.0e4;
-    case PathConstraint::kGammaMax:
-    case PathConstraint::kGammaMin:
-      return 0.1;
-    case PathConstraint::kPowerMax:
-      return b_.propulsive_power_max_w;
-  }
-  return 1.0;
-}
-
-ConstraintValue PathConstraintSet::evaluate(PathConstraint c, const State& x, const Control& u, bool grad) const {
+ConstraintValue PathConstraintSet::evaluate(const PathConstraint& c, const State& x, const Control& u,
+                                            bool gradient) const {
   ConstraintValue r;
   const double V = x(kSpeed), g = x(kGamma);
-  switch (c) {
-    case PathConstraint::kAltitudeMin:
-      r.value = b_.altitude_min_m - x(kAltitude);
-      r.dx(kAltitude) = -1;
+  switch (c.quantity) {
+    case PathQuantity::kAltitude:
+      r.value = x(kAltitude);
+      r.dx(kAltitude) = 1.0;
       break;
-    case PathConstraint::kAltitudeMax:
-      r.value = x(kAltitude) - b_.altitude_max_m;
-      r.dx(kAltitude) = 1;
+    case PathQuantity::kSpeed:
+      r.value = V;
+      r.dx(kSpeed) = 1.0;
       break;
-    case PathConstraint::kSpeedMin:
-      r.value = b_.speed_min_mps - V;
-      r.dx(kSpeed) = -1;
+    case PathQuantity::kClimbRate:  // hdot = V sin(gamma), Eq. 4
+      r.value = V * std::sin(g);
+      r.dx(kSpeed) = std::sin(g);
+      r.dx(kGamma) = V * std::cos(g);
       break;
-    case PathConstraint::kSpeedMax:
-      r.value = V - b_.speed_max_mps;
-      r.dx(kSpeed) = 1;
+    case PathQuantity::kNorth:
+      r.value = x(kNorth);
+      r.dx(kNorth) = 1.0;
       break;
-    case PathConstraint::kDescentRate:
-    case PathConstraint::kClimbRate: {
-      const double sign = c == PathConstraint::kClimbRate ? 1.0 : -1.0;  // hdot = V sin(gamma), Eq. 4
-      r.value = sign * V * std::sin(g) - b_.climb_rate_max_mps;
-      r.dx(kSpeed) = sign * std::sin(g);
-      r.dx(kGamma) = sign * V * std::cos(g);
+    case PathQuantity::kEast:
+      r.value = x(kEast);
+      r.dx(kEast) = 1.0;
       break;
-    }
-    case PathConstraint::kNorthMin:
-      r.value = b_.north_min_m - x(kNorth);
-      r.dx(kNorth) = -1;
+    case PathQuantity::kGamma:
+      r.value = g;
+      r.dx(kGamma) = 1.0;
       break;
-    case PathConstraint::kNorthMax:
-      r.value = x(kNorth) - b_.north_max_m;
-      r.dx(kNorth) = 1;
-      break;
-    case PathConstraint::kEastMin:
-      r.value = b_.east_min_m - x(kEast);
-      r.dx(kEast) = -1;
-      break;
-    case PathConstraint::kEastMax:
-      r.value = x(kEast) - b_.east_max_m;
-      r.dx(kEast) = 1;
-      break;
-    case PathConstraint::kGammaMax:
-      r.value = g - b_.gamma_max_rad;
-      r.dx(kGamma) = 1;
-      break;
-    case PathConstraint::kGammaMin:
-      r.value = -b_.gamma_max_rad - g;
-      r.dx(kGamma) = -1;
-      break;
-    case PathConstraint::kPowerMax: {
+    case PathQuantity::kPower: {
       const ThrustSample t = model_->thrust().maxThrust(x(kAltitude), g);
-      r.value = u(kThrottle) * t.thrust_n * V - b_.propulsive_power_max_w;
-      if (grad) {
+      r.value = u(kThrottle) * t.thrust_n * V;
+      if (gradient) {
         r.dx(kSpeed) = u(kThrottle) * t.thrust_n;
         r.dx(kGamma) = u(kThrottle) * t.dthrust_dgamma * V;
         r.dx(kAltitude) = u(kThrottle) * t.dthrust_dh * V;
@@ -138,6 +71,16 @@ ConstraintValue PathConstraintSet::evaluate(PathConstraint c, const State& x, co
     }
   }
   return r;
+}
+
+double violation(const PathConstraint& c, double g, const char** name) {
+  const double below = (c.lower - g) / c.unit, above = (g - c.upper) / c.unit;
+  if (below >= above) {
+    *name = c.lower_name;
+    return below;
+  }
+  *name = c.upper_name;
+  return above;
 }
 
 }  // namespace ascent_planner

@@ -1,0 +1,131 @@
+/// @file multiple_shooting.h
+/// @brief The optimal ascent (Eqs. 23-27) as a sparse NLP: direct multiple shooting with RK4
+///        inside each shooting segment (the paper's integrator), controls linear in time between
+///        control nodes and a free final time. A shooting node every control interval, or every
+///        RK4 step (the fully lifted form, a direct transcription whose defects are RK4 steps).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "ascent_planner/dynamics/airship_dynamics.h"
+#include "ascent_planner/dynamics/control_schedule.h"
+#include "ascent_planner/dynamics/trajectory.h"
+#include "ascent_planner/nlp/nlp_problem.h"
+#include "ascent_planner/problem/path_constraints.h"
+#include "ascent_planner/problem/scenario.h"
+#include "ascent_planner/transcription/interval_rollout.h"
+
+namespace ascent_planner {
+
+/// How the path constraints of Eq. 26 enter the NLP.
+enum class PathRows {
+  /// At every RK4 step: bounds on the node states for the constraints that are a state component,
+  /// and one row per constraint per step otherwise (for sparse backends: Ipopt).
+  kEveryStep,
+  /// One row per constraint side per control interval: the Kreisselmeier-Steinhauser envelope of
+  /// the scaled violation over the interval's steps, <= 0 (smooth, never below the maximum: a
+  /// few hundred rows for dense backends such as SLSQP). Needs a node per control interval.
+  kIntervalEnvelope,
+};
+
+struct TranscriptionOptions {
+  int nodes = 0;               ///< control nodes (nodes - 1 control intervals)
+  int steps_per_interval = 0;  ///< RK4 steps per control interval
+  /// RK4 steps per shooting segment; divides steps_per_interval (0: one segment per control
+  /// interval; 1: every step is a shooting node).
+  int steps_per_segment = 0;
+  PathRows path_rows = PathRows::kEveryStep;
+  double envelope_sharpness = 200.0;  ///< KS sharpness in scaled units (kIntervalEnvelope only)
+};
+
+/// Decision vector z, three blocks:
+///  - "controls": (Tr_i, alpha_i / alpha_max, phi_i / phi_max) at control nodes i = 0..N;
+///  - "final_time": t_f / 10^4 s;
+///  - "states": x_k ./ s_x at shooting nodes k = 1..K (x_0 is the initial state of Eq. 24),
+///    s_x = (10 m/s, 0.1 rad, 1 rad, 10 km, 10 km, 10 km).
+/// Constraint blocks: "defects" (Phi_k(x_k, u_i, u_i+1, t_f) - x_k+1) ./ s_x = 0; "terminal"
+/// Eq. 25 at x_K (gamma, wrapped heading in rad; north, east, altitude in km) = 0; "path" Eq. 26.
+/// Cost: Eq. 23 over 10^4 s (xi + eta / 2), O(1) for every weighting. Each evaluation integrates
+/// every segment once (in parallel where OpenMP is available) and every term reads that rollout.
+class MultipleShooting final : public NlpProblem {
+ public:
+  /// @throws std::invalid_argument for fewer than 2 nodes, no steps, or a segment length that
+  ///         does not divide the interval.
+  MultipleShooting(const AirshipDynamics& model, const Scenario& scenario, const TranscriptionOptions& options);
+
+  int numVariables() const override { return n_; }
+  int numConstraints() const override { return m_; }
+  const std::vector<NlpBlock>& variableBlocks() const override { return var_blocks_; }
+  const std::vector<NlpBlock>& constraintBlocks() const override { return con_blocks_; }
+  Eigen::VectorXd variableLower() const override { return z_lo_; }
+  Eigen::VectorXd variableUpper() const override { return z_hi_; }
+  Eigen::VectorXd constraintLower() const override { return c_lo_; }
+  Eigen::VectorXd constraintUpper() const override { return c_hi_; }
+  const SparsityPattern& jacobianPattern() const override { return jac_; }
+  void evaluate(const Eigen::VectorXd& z, bool derivatives, NlpData& data) override;
+  /// Every-step rows only: the Hessian of the Lagrangian, segment by segment (13 x 13 blocks over
+  /// each segment's local variables, overlapping at shared controls and t_f).
+  bool hasHessian() const override { return opt_.path_rows == PathRows::kEveryStep; }
+  const SparsityPattern& hessianPattern() const override { return hess_; }
+  void hessian(const Eigen::VectorXd& z, double sigma, const Eigen::VectorXd& lambda, Eigen::VectorXd& values) override;
+
+  int nodes() const { return nodes_; }
+  int intervals() const { return nodes_ - 1; }
+  int stepsPerInterval() const { return steps_; }
+  int totalSteps() const { return steps_ * intervals(); }
+  int segments() const { return segments_; }
+  const Scenario& scenario() const { return scenario_; }
+  const PathConstraintSet& constraints() const { return constraints_; }
+
+  /// z from controls (any node times starting at 0, resampled at this grid's normalized times),
+  /// a final time and, for the node states, a trajectory (interpolated at the node times; a
+  /// trajectory that ends early holds its last state). Without one the controls are replayed
+  /// from x_0 up to any divergence.
+  Eigen::VectorXd encode(const ControlSchedule& controls, double final_time_s, const Trajectory* states) const;
+  double finalTime(const Eigen::VectorXd& z) const;
+  std::vector<Control> nodeControls(const Eigen::VectorXd& z) const;
+  /// Node times t_i = t_f i / (nodes - 1) and the node controls.
+  ControlSchedule schedule(const Eigen::VectorXd& z) const;
+  /// Every RK4 step as the NLP sees it (each segment from its own start state).
+  Trajectory trajectory(const Eigen::VectorXd& z) const;
+
+ private:
+  int controlCol(int node) const { return 3 * node; }
+  int timeCol() const { return 3 * nodes_; }
+  int stateCol(int node) const { return 3 * nodes_ + 1 + kStateDim * (node - 1); }  ///< shooting node >= 1
+  int intervalOf(int segment) const { return segment / per_interval_; }
+  SegmentGrid grid(int segment) const;
+  State nodeState(const Eigen::VectorXd& z, int node) const;
+  /// Columns of a segment's local variables (-1 where x_0 is fixed).
+  std::array<int, kLocalDim> localColumns(int segment) const;
+  LocalVector localVariables(const Eigen::VectorXd& z, int segment) const;
+  /// Gradient over the local variables of sum_r lambda_r c_r for the rows a segment owns (its
+  /// defects and intermediate path rows) at local variables w; `ro` is scratch.
+  LocalRow localLagrangianGradient(int segment, const LocalVector& w, const Eigen::VectorXd& lambda,
+                                   IntervalRollout& ro) const;
+  void rollout(const Eigen::VectorXd& z, bool derivatives);
+  void buildPattern();
+
+  const AirshipDynamics& model_;
+  Scenario scenario_;
+  TranscriptionOptions opt_;
+  PathConstraintSet constraints_;
+  VariableScales scales_;
+  int nodes_, steps_, seg_steps_, per_interval_, segments_, n_ = 0, m_ = 0;
+  std::vector<NlpBlock> var_blocks_, con_blocks_;
+  Eigen::VectorXd z_lo_, z_hi_, c_lo_, c_hi_;
+  SparsityPattern jac_, hess_;
+  int row_terminal_ = 0, row_path_ = 0, row_node_path_ = 0;
+  std::vector<int> row_constraints_;   ///< path constraints with rows at intermediate steps (all of them)
+  std::vector<int> node_constraints_;  ///< path constraints with rows at the shooting nodes (nonlinear ones)
+  /// Envelope rows of each control interval: (constraint, side = +1 upper / -1 lower).
+  struct EnvelopeRow {
+    int constraint;
+    double side;
+  };
+  std::vector<EnvelopeRow> envelope_rows_;
+  std::vector<IntervalRollout> rollouts_;  ///< the rollout of the last evaluation, per segment
+};
+
+}  // namespace ascent_planner
