@@ -36,10 +36,14 @@ catkin_package(
 # scripts/check_core_is_ros_free, run by scripts/test).
 add_library(ascent_planner_core
   src/core/common/types.cpp
+  src/core/math/angles.cpp
   src/core/math/bicubic_hermite.cpp
   src/core/math/monotone_cubic.cpp
+  src/core/math/smoothing_spline.cpp
   src/core/environment/atmosphere.cpp
+  src/core/environment/flight_environment.cpp
   src/core/environment/jet_stream_wind.cpp
+  src/core/environment/sounding_atmosphere.cpp
   src/core/environment/tabulated_wind.cpp
   src/core/vehicle/aerodynamics.cpp
   src/core/vehicle/trim_solver.cpp

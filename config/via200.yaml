@@ -31,6 +31,8 @@ thrust_table:                   # grid of the trimmed-flight T_max(h, gamma) (Fi
 
 wind:
   default: jet_stream           # none | jet_stream | profile:<name>
+  smoothing_scale_m: 1000.0     # tabulated profiles are smoothed over this vertical scale (knot spacing of a
+                                # least-squares spline) before planning; 0: the raw profile (docs/WINDS.md)
   jet_stream:                   # Eq. 16, fall season; h_bar = (h - mean) / std
     mean_altitude_m: 12135.0
     std_altitude_m: 9022.0
@@ -44,9 +46,12 @@ wind:
       east_mps: [-0.413, 7.844, 11.885, 19.996, 30.764, 39.603, 42.675, 38.699, 29.16, 17.407, 7.144, 0.814, -1.619, -3.007]
       north_mps: [0.002, 2.719, 1.58, 1.975, 3.565, 4.7, 4.567, 3.669, 3.243, 4.225, 6.364, 8.075, 7.669, 6.52]
 
+site:                           # the launch site; the planner's altitudes are above it (h = 0 on the ground)
+  elevation_m: 0.0              # m above sea level, when neither the request nor a sounding's station gives one
+
 constraints:                    # Eq. 26 and the two optional limits of MODEL-NOTES
   altitude_min_m: 0.0
-  altitude_max_m: 24000.0       # pressure altitude (ceiling)
+  altitude_max_m: 24000.0       # ceiling, m above sea level (above the site: this minus site.elevation_m)
   speed_min_mps: 0.0
   speed_max_mps: 30.81
   climb_rate_max_mps: 8.0

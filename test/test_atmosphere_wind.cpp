@@ -3,11 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/environment/atmosphere.h"
 #include "ascent_planner/environment/jet_stream_wind.h"
+#include "ascent_planner/environment/sounding_atmosphere.h"
 #include "ascent_planner/environment/tabulated_wind.h"
+#include "ascent_planner/math/angles.h"
 #include "ascent_planner/math/bicubic_hermite.h"
 #include "ascent_planner/math/monotone_cubic.h"
+#include "ascent_planner/math/smoothing_spline.h"
 #include "test_helpers.h"
 
 using namespace ascent_planner;
@@ -115,6 +119,284 @@ TEST(TabulatedWind, RejectsBadTables) {
   EXPECT_THROW(TabulatedWind("x", {0}, {1}, {1}), std::invalid_argument);
   EXPECT_THROW(TabulatedWind("x", {0, 1}, {1, NAN}, {1, 2}), std::invalid_argument);
   EXPECT_THROW(TabulatedWind("x", {0, 1}, {1, 2, 3}, {1, 2}), std::invalid_argument);
+  EXPECT_THROW(TabulatedWind("x", {0, 1}, {1, 151}, {1, 2}), std::invalid_argument);
+  EXPECT_THROW(TabulatedWind("x", {0, 1}, {1, 2}, {1, 2}, -1.0), std::invalid_argument);
+  EXPECT_THROW(TabulatedWind("x", {0, 1}, {1, 2}, {1, 2}, NAN), std::invalid_argument);
+}
+
+namespace {
+std::string windProfileError(const std::vector<double>& h, const std::vector<double>& e, const std::vector<double>& n) {
+  try {
+    validateWindProfile(h, e, n, {"altitude", "wind_east", "wind_north"});
+  } catch (const std::invalid_argument& x) {
+    return x.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(WindProfileValidation, NamesTheFieldAndEntryOfEveryBadValue) {
+  EXPECT_EQ(windProfileError({0, 1000}, {1, 150}, {-150, 0}), "");  // the limits themselves are plausible
+  EXPECT_EQ(windProfileError({0, 1000, 2000}, {1, 2, 1e300}, {0, 0, 0}),
+            "wind_east[2] = 1e+300 m/s is outside +-150 m/s");
+  EXPECT_EQ(windProfileError({0, 1000}, {1, 2}, {0, -150.5}), "wind_north[1] = -150.5 m/s is outside +-150 m/s");
+  EXPECT_EQ(windProfileError({0, 1000}, {NAN, 2}, {0, 0}), "wind_east[0] is not finite");
+  EXPECT_EQ(windProfileError({0, INFINITY}, {1, 2}, {0, 0}), "altitude[1] is not finite");
+  EXPECT_NE(windProfileError({0, 1000, 500}, {1, 2, 3}, {0, 0, 0}).find("altitude[2] must exceed"), std::string::npos);
+  EXPECT_EQ(windProfileError({0}, {1}, {0}), "altitude needs at least two levels");
+  EXPECT_EQ(windProfileError({0, 1}, {1}, {0, 0}), "wind_east must have as many entries as altitude");
+  EXPECT_EQ(windProfileError({0, 1}, {1, 2}, {0, 0, 0}), "wind_north must have as many entries as altitude");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Least-squares smoothing spline.
+
+TEST(SmoothingSpline, ReproducesAStraightProfileExactly) {
+  // The monotone cubic through collinear levels is the line; the line is a cubic spline, so the
+  // least-squares fit returns it whatever the knot spacing.
+  const MonotoneCubic line({0.0, 130.0, 900.0, 4100.0, 9000.0}, {2.0, 2.26, 3.8, 10.2, 20.0});
+  for (double scale : {250.0, 1000.0, 5000.0, 20000.0}) {
+    const SmoothingSpline s(line, scale);
+    EXPECT_LE(s.knotSpacing(), scale);
+    for (double h = 0.0; h <= 9000.0; h += 137.0) {
+      EXPECT_NEAR(s.evaluate(h).value, 2.0 + 0.002 * h, 1e-9) << scale << " " << h;
+      EXPECT_NEAR(s.evaluate(h).d1, 0.002, 1e-12);
+    }
+  }
+}
+
+TEST(SmoothingSpline, RemovesShortWavesAndKeepsLongOnes) {
+  // A 20 km trend plus a 300 m ripple, sampled every 50 m: a 1 km scale keeps the trend and damps the ripple.
+  std::vector<double> h, v;
+  for (double x = 0.0; x <= 20000.0; x += 50.0) {
+    h.push_back(x);
+    v.push_back(20.0 * std::sin(kPi * x / 20000.0) + 3.0 * std::sin(2.0 * kPi * x / 300.0));
+  }
+  const SmoothingSpline s(MonotoneCubic(h, v), 1000.0);
+  double worst = 0.0;
+  for (double x = 1000.0; x <= 19000.0; x += 10.0)
+    worst = std::max(worst, std::abs(s.evaluate(x).value - 20.0 * std::sin(kPi * x / 20000.0)));
+  EXPECT_LT(worst, 0.3);  // 3 m/s of ripple down to < 10 %
+}
+
+TEST(SmoothingSpline, IsC2InsideAndC1AcrossTheEnds) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-10.0, 10.0), D(20.0, 600.0);
+  std::vector<double> h = {0.0}, v = {U(rng)};
+  while (h.back() < 15000.0) h.push_back(h.back() + D(rng)), v.push_back(U(rng));
+  const SmoothingSpline s(MonotoneCubic(h, v), 700.0);
+  const double L = s.knotSpacing(), e = 1e-7;
+  for (double k = s.xMin() + L; k < s.xMax(); k += L) {  // at every inner knot
+    EXPECT_NEAR(s.evaluate(k - e).value, s.evaluate(k + e).value, 1e-8);
+    EXPECT_NEAR(s.evaluate(k - e).d1, s.evaluate(k + e).d1, 1e-9);
+    EXPECT_NEAR(s.evaluate(k - e).d2, s.evaluate(k + e).d2, 1e-9);
+  }
+  for (double x = 10.0; x < s.xMax() + 2 * L; x += 311.0) {  // derivatives, the end fade included
+    const double d = 1e-3;
+    EXPECT_NEAR(s.evaluate(x).d1, (s.evaluate(x + d).value - s.evaluate(x - d).value) / (2 * d), 1e-6) << x;
+  }
+  for (double end : {s.xMin(), s.xMax(), s.xMax() + L, s.xMin() - L}) {  // C1 where the fade starts and stops
+    EXPECT_NEAR(s.evaluate(end - e).value, s.evaluate(end + e).value, 1e-6);
+    EXPECT_NEAR(s.evaluate(end - e).d1, s.evaluate(end + e).d1, 1e-6);
+  }
+  const CurveSample top = s.evaluate(s.xMax()), held = s.evaluate(s.xMax() + 5 * L);
+  EXPECT_EQ(held.d1, 0.0);
+  EXPECT_NEAR(held.value, top.value + 0.5 * top.d1 * L, 1e-9);
+  EXPECT_THROW(SmoothingSpline(MonotoneCubic(h, v), 0.0), std::invalid_argument);
+}
+
+TEST(TabulatedWind, ZeroScaleIsTheRawProfileAndAPositiveOneIsSmoothed) {
+  const std::vector<double> h = {0, 300, 600, 900, 1200, 1500, 1800}, e = {0, 10, 0, 10, 0, 10, 0}, n = {1, 1, 1, 1, 1, 1, 1};
+  const TabulatedWind raw("r", h, e, n), smooth("s", h, e, n, 1000.0);
+  for (double q = 0.0; q <= 1800.0; q += 50.0) {
+    EXPECT_EQ(raw.at(q).east_mps, raw.rawAt(q).east_mps);
+    EXPECT_EQ(smooth.rawAt(q).east_mps, raw.at(q).east_mps);
+  }
+  EXPECT_LT(std::abs(smooth.at(600.0).deast_dh), 0.5 * std::abs(raw.at(450.0).deast_dh));
+  EXPECT_EQ(smooth.smoothingScale(), 1000.0);
+}
+
+TEST(Angles, WrapIntoZeroToTwoPi) {
+  EXPECT_DOUBLE_EQ(wrapToTwoPi(deg2rad(270.0)), deg2rad(270.0));
+  EXPECT_NEAR(wrapToTwoPi(-1.0), 2 * kPi - 1.0, 1e-15);
+  EXPECT_NEAR(wrapToTwoPi(7.0), 7.0 - 2 * kPi, 1e-15);
+  EXPECT_NEAR(wrapToTwoPi(-1e-18), 0.0, 1e-15);
+  EXPECT_LT(wrapToTwoPi(-1e-18), 2 * kPi);
+  EXPECT_NEAR(wrapToTwoPi(1e5 * 2 * kPi + 0.5), 0.5, 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Density altitude, the sounding atmosphere and the launch site.
+
+TEST(Atmosphere, AltitudeOfDensityInvertsTheIsa) {
+  const StandardAtmosphere atm;
+  for (double h : {-300.0, 0.0, 1300.0, 10999.0, 11001.0, 16300.0, 20500.0, 25000.0, 30000.0})
+    EXPECT_NEAR(atm.altitudeOfDensity(atm.at(h).density_kgpm3), h, 1e-6) << h;
+  EXPECT_THROW(atm.altitudeOfDensity(0.0), std::invalid_argument);
+  EXPECT_THROW(atm.altitudeOfDensity(NAN), std::invalid_argument);
+}
+
+namespace {
+// A warm, humid synthetic sounding from 1,300 m to 14 km (ISA + 8 K, so it is lighter than the ISA).
+SoundingLevels warmSounding() {
+  const StandardAtmosphere isa;
+  SoundingLevels l;
+  const double R = 287.05, g = 9.80665;
+  double p = 86000.0;
+  for (double h = 1300.0; h <= 14000.0; h += 500.0) {
+    const double T = isa.at(h).temperature_k + 8.0;
+    if (h > 1300.0) p *= std::exp(-g * 500.0 / (R * T));  // hydrostatic, near enough
+    l.altitude_m.push_back(h);
+    l.pressure_pa.push_back(p);
+    l.temperature_k.push_back(T);
+    l.dew_point_k.push_back(h < 6000.0 ? T - 3.0 : NAN);
+  }
+  return l;
+}
+}  // namespace
+
+TEST(SoundingAtmosphere, LevelsAreExactAndTheTopBlendsIntoTheIsa) {
+  const SoundingLevels l = warmSounding();
+  const SoundingAtmosphere a("warm", l);
+  const double R = 287.05;
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    const double Tv = virtualTemperature(l.temperature_k[i], l.pressure_pa[i], l.dew_point_k[i]);
+    EXPECT_NEAR(a.at(l.altitude_m[i]).density_kgpm3, l.pressure_pa[i] / (R * Tv), 1e-12);
+    EXPECT_NEAR(a.at(l.altitude_m[i]).pressure_pa, l.pressure_pa[i], 1e-6);
+    if (std::isnan(l.dew_point_k[i])) EXPECT_EQ(Tv, l.temperature_k[i]);
+    else EXPECT_GT(Tv, l.temperature_k[i]);  // moist air is lighter
+  }
+  // Continuous value and slope at the top, the ISA one blend length above it, the ratio held below.
+  const double top = a.maxAltitude(), L = SoundingAtmosphere::kDefaultBlendLengthM, e = 1e-6;
+  for (double x : {top, top + L}) {
+    EXPECT_NEAR(a.at(x - e).density_kgpm3, a.at(x + e).density_kgpm3, 1e-10);
+    EXPECT_NEAR(a.at(x - e).ddensity_dh, a.at(x + e).ddensity_dh, 1e-10 * std::abs(a.at(x).ddensity_dh) + 1e-14);
+  }
+  for (double x : {top + L, top + L + 100.0, 24000.0}) {
+    EXPECT_NEAR(a.at(x).density_kgpm3, a.isa().at(x).density_kgpm3, 1e-12) << x;
+    EXPECT_NEAR(a.at(x).temperature_k, a.isa().at(x).temperature_k, 1e-9);
+  }
+  const double ratio0 = a.at(1300.0).density_kgpm3 / a.isa().at(1300.0).density_kgpm3;
+  EXPECT_NEAR(a.at(500.0).density_kgpm3 / a.isa().at(500.0).density_kgpm3, ratio0, 1e-12);
+  EXPECT_LT(ratio0, 0.99);  // 8 K warmer than the ISA: lighter
+  for (double x = 400.0; x < 20000.0; x += 433.0) {  // d(rho)/dh everywhere, inside and out
+    const double d = 1e-2;
+    EXPECT_NEAR(a.at(x).ddensity_dh, (a.at(x + d).density_kgpm3 - a.at(x - d).density_kgpm3) / (2 * d),
+                1e-6 * std::abs(a.at(x).ddensity_dh))
+        << x;
+  }
+  for (double x : {1400.0, 5000.0, 13000.0}) {  // the density altitude has the same density in the ISA
+    const DensityAltitude d = a.densityAltitude(x);
+    EXPECT_NEAR(a.isa().at(d.altitude_m).density_kgpm3, a.at(x).density_kgpm3, 1e-12);
+    const double dd = 1e-2;
+    EXPECT_NEAR(d.daltitude_dh, (a.densityAltitude(x + dd).altitude_m - a.densityAltitude(x - dd).altitude_m) / (2 * dd),
+                1e-6);
+  }
+}
+
+TEST(SoundingAtmosphere, RejectsBadLevelsNamingTheField) {
+  auto error = [](SoundingLevels l) {
+    try {
+      SoundingAtmosphere("x", l);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const SoundingLevels ok = warmSounding();
+  EXPECT_EQ(error(ok), "");
+  SoundingLevels l = ok;
+  l.pressure_pa[3] = l.pressure_pa[2];
+  EXPECT_NE(error(l).find("pressure_pa[3] must decrease"), std::string::npos);
+  l = ok;
+  l.temperature_k[1] = 400.0;
+  EXPECT_NE(error(l).find("temperature_k[1]"), std::string::npos);
+  l = ok;
+  l.dew_point_k[0] = l.temperature_k[0] + 1.0;
+  EXPECT_NE(error(l).find("dew_point_k[0]"), std::string::npos);
+  l = ok;
+  l.altitude_m[2] = l.altitude_m[1];
+  EXPECT_NE(error(l).find("altitude_m[2]"), std::string::npos);
+  l = ok;
+  l.pressure_pa.pop_back();
+  EXPECT_NE(error(l).find("differ in size"), std::string::npos);
+}
+
+namespace {
+/// Dynamic pressure q = L / (S C_L(alpha)) that the model's quantities() report.
+double dynamicPressure(const AirshipDynamics& m, double h, double V, double alpha) {
+  State x;
+  x << V, 0.0, 1.0, 0.0, 0.0, h;
+  const FlightQuantities q = m.quantities(x, Control(1.0, alpha, 0.0));
+  return q.lift_n / (m.aerodynamics().referenceArea() * m.aerodynamics().lift(alpha).value);
+}
+}  // namespace
+
+TEST(LaunchSite, DynamicPressureAtA1300MSiteIsTheIsaOfTheAltitudeAboveSeaLevel) {
+  const auto& c = test::defaultConfig();
+  const AirshipDynamics sea(c.model, nullptr), site(c.model, FlightEnvironment{nullptr, nullptr, 1300.0});
+  // By hand: T = 288.15 - 0.0065 z and p = 101325 (T / 288.15)^(g / (R 0.0065)) up to 11 km, then
+  // isothermal at 216.65 K with p = p11 exp(-g (z - 11000) / (R 216.65)); q = p / (R T) V^2 / 2.
+  const double R = 287.05, g = 9.80665, V = 12.0, alpha = 0.05;
+  auto rhoByHand = [&](double z) {
+    const double n = g / (R * 0.0065);
+    if (z <= 11000.0) {
+      const double T = 288.15 - 0.0065 * z;
+      return 101325.0 * std::pow(T / 288.15, n) / (R * T);
+    }
+    const double p11 = 101325.0 * std::pow(216.65 / 288.15, n);
+    return p11 * std::exp(-g * (z - 11000.0) / (R * 216.65)) / (R * 216.65);
+  };
+  for (double h : {0.0, 6000.0, 15000.0}) {
+    const double q_site = dynamicPressure(site, h, V, alpha), q_sea = dynamicPressure(sea, h, V, alpha);
+    EXPECT_NEAR(q_site, 0.5 * rhoByHand(h + 1300.0) * V * V, 1e-9 * q_site) << h;
+    EXPECT_NEAR(q_sea, 0.5 * rhoByHand(h) * V * V, 1e-9 * q_sea) << h;
+    EXPECT_LT(q_site / q_sea, 0.89);  // 12 % (ground) to 19 % (stratosphere) thinner
+    EXPECT_GT(q_site / q_sea, 0.80);
+  }
+}
+
+TEST(LaunchSite, AtmosphereWindAndThrustAreReadAtTheAltitudeAboveSeaLevel) {
+  const auto& c = test::defaultConfig();
+  const WindModelPtr jet = makeWind(c.wind, "jet_stream");
+  const AirshipDynamics sea(c.model, jet), site = sea.withEnvironment(FlightEnvironment{jet, nullptr, 1300.0});
+  EXPECT_EQ(site.siteElevation(), 1300.0);
+  for (double h : {0.0, 3000.0, 11500.0, 20000.0}) {
+    EXPECT_EQ(site.atmosphere().at(h).density_kgpm3, sea.atmosphere().at(h + 1300.0).density_kgpm3);
+    EXPECT_EQ(site.wind().at(h).east_mps, jet->at(h + 1300.0).east_mps);
+    EXPECT_EQ(site.thrust().maxThrust(h, 0.05).thrust_n, sea.thrust().maxThrust(h + 1300.0, 0.05).thrust_n);
+    State x;
+    x << 10.0, 0.05, 2.0, 0.0, 0.0, h;
+    const FlightQuantities q = site.quantities(x, Control(0.7, 0.04, 0.01));
+    EXPECT_EQ(q.wind.north_mps, jet->at(h + 1300.0).north_mps);
+    EXPECT_EQ(q.atmosphere.temperature_k, StandardAtmosphere().at(h + 1300.0).temperature_k);
+  }
+  // A profile given above the site stays above the site: raised by the elevation, looked up at h + elevation.
+  const AirshipDynamics table(c.model, FlightEnvironment{makeWind(c.wind, "profile:paper_fall_2km", 1300.0), nullptr, 1300.0});
+  const WindModelPtr plain = makeWind(c.wind, "profile:paper_fall_2km");
+  for (double h : {0.0, 7000.0, 12000.0}) EXPECT_NEAR(table.wind().at(h).east_mps, plain->at(h).east_mps, 1e-9);
+  EXPECT_THROW(AirshipDynamics(c.model, FlightEnvironment{nullptr, nullptr, 1e300}), std::invalid_argument);
+  EXPECT_THROW(AirshipDynamics(c.model, FlightEnvironment{nullptr, nullptr, NAN}), std::invalid_argument);
+}
+
+TEST(LaunchSite, JacobiansInASoundingAtmosphereAtASiteMatchFiniteDifferences) {
+  const auto& c = test::defaultConfig();
+  FlightEnvironment env{makeWind(c.wind, "profile:paper_fall_2km", 1300.0),
+                        std::make_shared<SoundingAtmosphere>("warm", warmSounding()), 1300.0};
+  const AirshipDynamics m(c.model, env);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    State x;
+    Control u;
+    test::randomStateControl(rng, x, u);
+    x(kAltitude) = std::min(x(kAltitude), 22000.0);
+    StateMatrix A;
+    ControlMatrix B;
+    const State f = m.rates(x, u, A, B);
+    EXPECT_LT((f - m.rates(x, u)).norm(), 1e-12 * (1.0 + f.norm()));
+    auto fx = [&](const Eigen::VectorXd& xx) -> Eigen::VectorXd { return m.rates(State(xx), u); };
+    EXPECT_LT(compareJacobian(A, fx, x, 1e-6).max_rel_error, 2e-4) << "trial " << trial << " h " << x(kAltitude);
+  }
 }
 
 TEST(BicubicHermite, ReproducesBicubicPolynomialsExactly) {

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "ascent_planner/dynamics/control_schedule.h"
+#include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/dynamics/simulation.h"
 #include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/io/scenario_loader.h"
@@ -44,15 +46,38 @@ std::string configPath(const CommonOptions& o) {
   return o.config.empty() ? cli::defaultConfigDir() + "/via200.yaml" : o.config;
 }
 
-int runTrim(const CommonOptions& o, double h, double gamma_deg, double speed) {
+/// --site-elevation-m: empty unless given (then the sounding's station or config site.elevation_m).
+void addSite(CLI::App* sub, std::optional<double>& site) {
+  sub->add_option_function<double>(
+      "--site-elevation-m", [&site](double v) { site = v; },
+      "launch site, m above sea level; altitudes are above it (default: the sounding's station elevation, else "
+      "the config's site.elevation_m)");
+}
+
+/// The environment of a subcommand: its wind (or the config's default) and site.
+FlightEnvironment environmentOf(const PlannerConfig& c, const CommonOptions& o, std::optional<double> site) {
+  return makeEnvironment(c, o.wind.empty() ? c.wind.default_model : o.wind, site);
+}
+
+int runTrim(const CommonOptions& o, double h, double gamma_deg, double speed, std::optional<double> site) {
   const PlannerConfig c = loadConfig(configPath(o));
+  const FlightEnvironment env = environmentOf(c, o, site);
+  // Trimmed flight depends on the air only through its density: trim at the ISA altitude with the
+  // local density (h + site in the ISA), as the planner's thrust table is read.
+  const double h_asl = h + env.site_elevation_m;
+  const DensityAltitude d = env.atmosphere->densityAltitude(h_asl);
   const TrimSolver trim(c.model.airship, c.model.aerodynamics, c.model.atmosphere);
-  const TrimPoint p = speed > 0.0 ? trim.solveAtSpeed(h, deg2rad(gamma_deg), speed) : trim.solve(h, deg2rad(gamma_deg));
+  const TrimPoint p =
+      speed > 0.0 ? trim.solveAtSpeed(d.altitude_m, deg2rad(gamma_deg), speed) : trim.solve(d.altitude_m, deg2rad(gamma_deg));
   if (!p.converged) {
     std::cerr << "error: trim did not converge at altitude " << h << " m, gamma " << gamma_deg << " deg\n";
     return 3;
   }
   json j = {{"altitude_m", h},
+            {"site_elevation_m", env.site_elevation_m},
+            {"altitude_asl_m", h_asl},
+            {"atmosphere_model", env.atmosphere->name()},
+            {"density_kgpm3", env.atmosphere->at(h_asl).density_kgpm3},
             {"gamma_deg", gamma_deg},
             {"speed_mps", p.speed_mps},
             {"alpha_deg", rad2deg(p.alpha_rad)},
@@ -60,30 +85,51 @@ int runTrim(const CommonOptions& o, double h, double gamma_deg, double speed) {
             {"thrust_power_w", p.thrust_n * p.speed_mps},
             {"available_thrust_power_w", c.model.airship.propulsivePower()},
             {"climb_rate_mps", p.speed_mps * std::sin(deg2rad(gamma_deg))},
-            {"dthrust_dh_n_per_m", p.dthrust_dh},
+            {"dthrust_dh_n_per_m", p.dthrust_dh * d.daltitude_dh},
             {"dthrust_dgamma_n_per_rad", p.dthrust_dgamma},
             {"iterations", p.iterations}};
   std::cout << j.dump(2) << std::endl;
   return 0;
 }
 
-int runEnvironment(const CommonOptions& o, double h) {
-  const cli::Loaded l = cli::loadModel(configPath(o), o.wind);
-  const AtmosphereSample a = l.model.atmosphere().at(h);
-  const WindSample w = l.model.wind().at(h);
+int runEnvironment(const CommonOptions& o, std::optional<double> h_opt, double step_m, std::optional<double> site) {
+  if (!h_opt && !(step_m > 0.0)) throw std::invalid_argument("environment needs --altitude-m or --step-m");
+  const PlannerConfig c = loadConfig(configPath(o));
+  const AirshipDynamics model(c.model, environmentOf(c, o, site));
+  const StandardAtmosphere isa(c.model.atmosphere);
+  const double site_m = model.siteElevation();
+  if (!h_opt) {  // a CSV table over altitude above the site, up to the thrust table's top
+    std::printf(
+        "altitude_m,altitude_asl_m,density_kgpm3,temperature_k,pressure_pa,isa_density_kgpm3,isa_temperature_k,"
+        "isa_pressure_pa\n");
+    for (double h = 0.0; h <= c.model.thrust_table.altitude_max_m + 1e-9; h += step_m) {
+      const AtmosphereSample a = model.atmosphere().at(h), i = isa.at(h + site_m);
+      std::printf("%.1f,%.1f,%.8f,%.4f,%.3f,%.8f,%.4f,%.3f\n", h, h + site_m, a.density_kgpm3, a.temperature_k,
+                  a.pressure_pa, i.density_kgpm3, i.temperature_k, i.pressure_pa);
+    }
+    return 0;
+  }
+  const double h = *h_opt;
+  const AtmosphereSample a = model.atmosphere().at(h), i = isa.at(h + site_m);
+  const WindSample w = model.wind().at(h);
   json j = {{"altitude_m", h},
-            {"wind_model", l.model.wind().name()},
+            {"site_elevation_m", site_m},
+            {"altitude_asl_m", h + site_m},
+            {"wind_model", model.wind().name()},
+            {"atmosphere_model", model.atmosphere().name()},
             {"density_kgpm3", a.density_kgpm3},
             {"temperature_k", a.temperature_k},
             {"pressure_pa", a.pressure_pa},
             {"ddensity_dh", a.ddensity_dh},
+            {"isa", {{"density_kgpm3", i.density_kgpm3}, {"temperature_k", i.temperature_k}, {"pressure_pa", i.pressure_pa}}},
+            {"density_vs_isa_percent", 100.0 * (a.density_kgpm3 / i.density_kgpm3 - 1.0)},
             {"wind_east_mps", w.east_mps},
             {"wind_north_mps", w.north_mps},
             {"dwind_east_dh", w.deast_dh},
             {"dwind_north_dh", w.dnorth_dh},
-            {"total_mass_kg", l.model.mass().at(a.density_kgpm3).total_mass_kg},
-            {"net_weight_n", l.model.mass().netWeight()},
-            {"max_thrust_level_n", l.model.thrust().maxThrust(h, 0.0).thrust_n}};
+            {"total_mass_kg", model.mass().at(a.density_kgpm3).total_mass_kg},
+            {"net_weight_n", model.mass().netWeight()},
+            {"max_thrust_level_n", model.thrust().maxThrust(h, 0.0).thrust_n}};
   std::cout << j.dump(2) << std::endl;
   return 0;
 }
@@ -155,8 +201,8 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   Scenario scenario = set.get(s.scenario.empty() ? set.default_name : s.scenario);
   if (!o.wind.empty()) scenario.wind = o.wind;
   scenario.hold_wind_above_profile = s.hold_wind;
-  validateScenario(scenario, config.wind);
-  const AirshipDynamics model(config.model, makeWind(config.wind, scenario.wind));
+  validateScenario(scenario, config);
+  const AirshipDynamics model(config.model, makeEnvironment(config, scenario));
   PlanOptions po;
   po.nodes = s.nodes;
   po.min_total_steps = s.steps;
@@ -171,22 +217,30 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   return r.success ? 0 : 1;
 }
 
-int runWind(const CommonOptions& o, double step_m) {
+int runWind(const CommonOptions& o, double step_m, std::optional<double> site) {
   const PlannerConfig c = loadConfig(configPath(o));
   const std::string name = o.wind.empty() ? c.wind.default_model : o.wind;
-  const WindModelPtr w = makeWind(c.wind, name);
+  const FlightEnvironment env = makeEnvironment(c, name, site);
+  const double site_m = env.site_elevation_m;
+  const auto* table = dynamic_cast<const TabulatedWind*>(env.wind.get());
   double top = 26000.0;
+  if (table) top = table->maxAltitude() - site_m;
   if (name.rfind("file:", 0) == 0) {
     const LoadedWindProfile p = loadWindProfile(name.substr(5));
-    top = p.wind.altitude_m.back();
-    std::cerr << p.source << ": " << p.wind.altitude_m.size() << " levels, " << p.skipped_rows
-              << " rows skipped (missing fields), " << p.duplicate_rows << " duplicate heights dropped; heights above "
-              << p.reference_altitude_m << " m\n";
+    std::cerr << p.source << ": " << p.wind.altitude_m.size() << " wind levels, " << p.air.size()
+              << " levels with pressure and temperature, " << p.skipped_rows << " rows skipped (missing fields), "
+              << p.duplicate_rows << " duplicate heights dropped\n";
   }
-  std::printf("altitude_m,wind_east_mps,wind_north_mps,dwind_east_dh,dwind_north_dh\n");
+  std::cerr << "site " << site_m << " m above sea level; altitudes above it; "
+            << (table ? "smoothed over " + std::to_string(table->smoothingScale()) + " m" : std::string("not tabulated"))
+            << "\n";
+  std::printf(
+      "altitude_m,wind_east_mps,wind_north_mps,dwind_east_dh,dwind_north_dh,raw_wind_east_mps,raw_wind_north_mps,"
+      "raw_dwind_east_dh,raw_dwind_north_dh\n");
   for (double h = 0.0; h <= top + 1e-9; h += step_m) {
-    const WindSample s = w->at(h);
-    std::printf("%.1f,%.6f,%.6f,%.8f,%.8f\n", h, s.east_mps, s.north_mps, s.deast_dh, s.dnorth_dh);
+    const WindSample s = env.wind->at(h + site_m), r = table ? table->rawAt(h + site_m) : s;
+    std::printf("%.1f,%.6f,%.6f,%.8f,%.8f,%.6f,%.6f,%.8f,%.8f\n", h, s.east_mps, s.north_mps, s.deast_dh,
+                s.dnorth_dh, r.east_mps, r.north_mps, r.deast_dh, r.dnorth_dh);
   }
   return 0;
 }
@@ -202,7 +256,7 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
   std::vector<Row> rows;
   for (const char* name : {"case1", "case2", "case3", "case4"}) {
     const Scenario& sc = set.get(name);
-    const AirshipDynamics model(config.model, makeWind(config.wind, sc.wind));
+    const AirshipDynamics model(config.model, makeEnvironment(config, sc));
     PlanOptions po;
     po.nodes = s.nodes;
     po.min_total_steps = s.steps;
@@ -244,7 +298,8 @@ int main(int argc, char** argv) {
 
   CommonOptions trim_o, env_o, sim_o, rep_o, solve_o;
   SolveOptions solve_s;
-  double trim_h = 0.0, trim_g = 0.0, trim_v = 0.0, env_h = 0.0, sim_dt = 10.0;
+  double trim_h = 0.0, trim_g = 0.0, trim_v = 0.0, env_step = 0.0, sim_dt = 10.0;
+  std::optional<double> trim_site, env_site, env_h, wind_site;
   std::string sim_controls, sim_csv;
 
   CLI::App* trim = app.add_subcommand("trim", "maximum-speed trimmed flight at (h, gamma), Sec. III.B; prints JSON");
@@ -253,10 +308,21 @@ int main(int argc, char** argv) {
   trim->add_option("--gamma-deg", trim_g, "flight path angle, deg")->required()->check(CLI::Range(-30.0, 30.0));
   trim->add_option("--speed-mps", trim_v, "trim at this speed instead of full power; reports the thrust power it needs")
       ->check(CLI::Range(0.5, 60.0));
+  addSite(trim, trim_site);
 
-  CLI::App* env = app.add_subcommand("environment", "atmosphere, wind and total mass at an altitude; prints JSON");
+  CLI::App* env = app.add_subcommand(
+      "environment", "atmosphere (the sounding's with --wind-profile, and the ISA), wind and total mass at an "
+                     "altitude; prints JSON (or, with --step-m, the atmosphere over altitude as CSV)");
   addCommon(env, env_o);
-  env->add_option("--altitude-m", env_h, "altitude, m")->required()->check(CLI::Range(-500.0, 32000.0));
+  CLI::Option* env_alt =
+      env->add_option_function<double>(
+             "--altitude-m", [&env_h](double v) { env_h = v; }, "altitude above the launch site, m")
+          ->check(CLI::Range(-500.0, 32000.0));
+  CLI::Option* env_grid =
+      env->add_option("--step-m", env_step, "print altitude_m,altitude_asl_m,density_kgpm3,... every STEP m as CSV")
+          ->check(CLI::Range(1.0, 10000.0));
+  env_alt->excludes(env_grid);
+  addSite(env, env_site);
 
   CLI::App* sim = app.add_subcommand("simulate", "integrate Eqs. 4 and 9 from Eq. 24 under a control schedule");
   addCommon(sim, sim_o);
@@ -282,6 +348,7 @@ int main(int argc, char** argv) {
   CLI::App* wind = app.add_subcommand("wind", "print the interpolated wind profile as CSV on an altitude grid");
   addCommon(wind, wind_o);
   wind->add_option("--step-m", wind_step, "grid step, m (default 100)")->check(CLI::Range(1.0, 10000.0));
+  addSite(wind, wind_site);
 
   CommonOptions bench_o;
   SolveOptions bench_s;
@@ -297,12 +364,12 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (trim->parsed()) return runTrim(trim_o, trim_h, trim_g, trim_v);
-    if (env->parsed()) return runEnvironment(env_o, env_h);
+    if (trim->parsed()) return runTrim(trim_o, trim_h, trim_g, trim_v, trim_site);
+    if (env->parsed()) return runEnvironment(env_o, env_h, env_step, env_site);
     if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
     if (solve->parsed()) return runSolve(solve_o, solve_s);
     if (bench->parsed()) return runBench(bench_o, bench_s, bench_repeat);
-    if (wind->parsed()) return runWind(wind_o, wind_step);
+    if (wind->parsed()) return runWind(wind_o, wind_step, wind_site);
     if (rep->parsed()) {
       cli::printModelReport(cli::loadModel(configPath(rep_o), rep_o.wind), std::cout);
       return 0;

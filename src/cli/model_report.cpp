@@ -18,8 +18,8 @@ std::string defaultConfigDir() {
 
 Loaded loadModel(const std::string& config_path, const std::string& wind_name) {
   PlannerConfig config = loadConfig(config_path);
-  WindModelPtr wind = makeWind(config.wind, wind_name.empty() ? config.wind.default_model : wind_name);
-  AirshipDynamics model(config.model, wind);
+  AirshipDynamics model(config.model,
+                        makeEnvironment(config, wind_name.empty() ? config.wind.default_model : wind_name));
   return {std::move(config), std::move(model)};
 }
 

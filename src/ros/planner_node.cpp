@@ -98,7 +98,7 @@ Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
   if (s.wind == "profile:current" && !config_.wind.profiles.count("current"))
     throw std::invalid_argument("wind: 'current' needs a profile on ~wind_profile first");
   try {
-    validateScenario(s, config_.wind);
+    validateScenario(s, config_);
   } catch (const InputError& e) {  // an unknown wind or a bad profile file
     throw std::invalid_argument(std::string("wind: ") + e.what());
   }

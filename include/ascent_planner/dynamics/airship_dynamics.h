@@ -7,6 +7,7 @@
 
 #include "ascent_planner/common/types.h"
 #include "ascent_planner/environment/atmosphere.h"
+#include "ascent_planner/environment/flight_environment.h"
 #include "ascent_planner/environment/wind_model.h"
 #include "ascent_planner/vehicle/aerodynamics.h"
 #include "ascent_planner/vehicle/airship_parameters.h"
@@ -42,12 +43,40 @@ struct FlightQuantities {
   double inertial_velocity_up_mps = 0.0;
 };
 
+/// T_max at an altitude above the launch site: the trimmed-thrust table (built in the ISA over
+/// altitude above sea level, Sec. III.B, Fig. 5) read at the density altitude of the local air,
+/// which in the ISA is h + site elevation. Trimmed flight depends on the air only through its
+/// density, so the table holds for a sounding's atmosphere too.
+class LocalThrust {
+ public:
+  LocalThrust(std::shared_ptr<const ThrustModel> table, AtmosphereModelPtr site_atmosphere);
+  /// T_max(h, gamma) with dT/dh through the density altitude (chain rule).
+  ThrustSample maxThrust(double altitude_m, double gamma_rad) const;
+  const ThrustModel& table() const { return *table_; }
+  std::shared_ptr<const ThrustModel> tablePtr() const { return table_; }
+
+ private:
+  std::shared_ptr<const ThrustModel> table_;
+  AtmosphereModelPtr atmosphere_;
+};
+
+/// The flight model in one environment. Every altitude it takes is the planner's h, above the
+/// launch site; the atmosphere, the wind and the thrust table are looked up at h + site elevation
+/// (MODEL-NOTES frames: h = 0 on the ground). atmosphere(), wind() and thrust() are those views
+/// (they take h); environment() holds the models over altitude above sea level.
 class AirshipDynamics {
  public:
-  /// Builds the thrust table (a few milliseconds). @throws on an invalid parameter.
+  /// Builds the thrust table (a few milliseconds): the ISA of `parameters`, a site at sea level.
+  /// @throws on an invalid parameter.
   AirshipDynamics(const ModelParameters& parameters, WindModelPtr wind);
-  /// The same vehicle in another wind; the thrust table is shared, not rebuilt.
+  /// The same in an environment (its null atmosphere is the ISA of `parameters`, null wind calm).
+  /// @throws std::invalid_argument also for a site elevation outside [-500, 6000] m.
+  AirshipDynamics(const ModelParameters& parameters, FlightEnvironment environment);
+  /// The same vehicle, atmosphere and site in another wind (above sea level); the thrust table is
+  /// shared, not rebuilt.
   AirshipDynamics withWind(WindModelPtr wind) const;
+  /// The same vehicle in another environment; the thrust table is shared, not rebuilt.
+  AirshipDynamics withEnvironment(FlightEnvironment environment) const;
 
   /// xdot = f(x, u), Eqs. 4 and 9.
   State rates(const State& x, const Control& u) const;
@@ -57,22 +86,31 @@ class AirshipDynamics {
   FlightQuantities quantities(const State& x, const Control& u) const;
 
   const ModelParameters& parameters() const { return parameters_; }
-  const StandardAtmosphere& atmosphere() const { return atmosphere_; }
+  /// The air at altitude h above the launch site.
+  const AtmosphereModel& atmosphere() const { return *atmosphere_; }
+  /// The wind at altitude h above the launch site.
   const WindModel& wind() const { return *wind_; }
   WindModelPtr windPtr() const { return wind_; }
-  const ThrustModel& thrust() const { return *thrust_; }
+  /// T_max at altitude h above the launch site.
+  const LocalThrust& thrust() const { return thrust_; }
   const Aerodynamics& aerodynamics() const { return aero_; }
   const MassModel& mass() const { return mass_; }
+  /// The launch site's elevation above sea level, m (the ceiling above the site is
+  /// constraints.altitude_max_m minus this).
+  double siteElevation() const { return environment_.site_elevation_m; }
+  /// Wind and atmosphere over altitude above sea level, and the site.
+  const FlightEnvironment& environment() const { return environment_; }
 
  private:
-  AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<const ThrustModel> thrust);
+  AirshipDynamics(const ModelParameters& p, FlightEnvironment environment, std::shared_ptr<const ThrustModel> thrust);
 
   ModelParameters parameters_;
-  StandardAtmosphere atmosphere_;
+  FlightEnvironment environment_;
+  AtmosphereModelPtr atmosphere_;  // site-referred views of environment_
+  WindModelPtr wind_;
   Aerodynamics aero_;
   MassModel mass_;
-  std::shared_ptr<const ThrustModel> thrust_;
-  WindModelPtr wind_;
+  LocalThrust thrust_;
 };
 
 /// Checks the parameters (positive volume and mass, efficiencies in (0, 1], finite values).

@@ -1,6 +1,10 @@
 /// @file atmosphere.h
-/// @brief International Standard Atmosphere, three layers (Sec. III.D, MODEL-NOTES "Atmosphere").
+/// @brief The atmosphere interface and the International Standard Atmosphere, three layers
+///        (Sec. III.D, MODEL-NOTES "Atmosphere").
 #pragma once
+
+#include <memory>
+#include <string>
 
 namespace ascent_planner {
 
@@ -24,13 +28,39 @@ struct AtmosphereSample {
   double ddensity_dh = 0.0;  ///< d(rho)/dh in kg/m^4
 };
 
+/// The ISA altitude that has a given density ("density altitude") and its slope along the real
+/// altitude. The trimmed-thrust table (built in the ISA, Sec. III.B) is read there: trimmed flight
+/// depends on the air only through its density.
+struct DensityAltitude {
+  double altitude_m = 0.0;
+  double daltitude_dh = 1.0;
+};
+
+/// Air over altitude above sea level, m.
+class AtmosphereModel {
+ public:
+  virtual ~AtmosphereModel() = default;
+  virtual AtmosphereSample at(double altitude_m) const = 0;
+  virtual DensityAltitude densityAltitude(double altitude_m) const = 0;
+  /// "isa" or "sounding:<source>".
+  virtual std::string name() const = 0;
+};
+
+using AtmosphereModelPtr = std::shared_ptr<const AtmosphereModel>;
+
 /// Piecewise ISA: T linear (or constant) per layer, p from the hydrostatic equation, rho = p/(R T).
-class StandardAtmosphere {
+class StandardAtmosphere final : public AtmosphereModel {
  public:
   explicit StandardAtmosphere(const AtmosphereParameters& p = AtmosphereParameters());
   /// Temperature, pressure, density and d(rho)/dh at geometric altitude h (m). Valid for
   /// h below 32 km; negative altitudes extrapolate the first layer.
-  AtmosphereSample at(double altitude_m) const;
+  AtmosphereSample at(double altitude_m) const override;
+  /// In the ISA itself the density altitude is the altitude.
+  DensityAltitude densityAltitude(double altitude_m) const override { return {altitude_m, 1.0}; }
+  std::string name() const override { return "isa"; }
+  /// The altitude at which the ISA has density rho (the inverse of at(h).density_kgpm3), m.
+  /// @throws std::invalid_argument for a density that is not positive and finite.
+  double altitudeOfDensity(double density_kgpm3) const;
   const AtmosphereParameters& parameters() const { return p_; }
 
  private:

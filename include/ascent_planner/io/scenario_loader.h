@@ -22,8 +22,17 @@ ScenarioSet loadScenarios(const std::string& path, const PlannerConfig& base);
 ScenarioSet parseScenarios(const std::string& yaml_text, const PlannerConfig& base,
                            const std::string& source = "<string>");
 
-/// Checks a scenario before planning: weights finite and >= 0 (not both 0), target inside the
-/// bounds, initial state inside the bounds, wind known. @throws std::invalid_argument naming the field.
-void validateScenario(const Scenario& s, const WindConfig& winds);
+/// Checks a scenario before planning and wraps its headings into [0, 2 pi): weights finite and >= 0
+/// (not both 0); every angle finite, headings within +-kMaxInputAngleRad, flight path angles within
+/// +-90 deg (and the gamma limit when it is on); the wind known and, for a profile that stops below
+/// the target, hold_wind set; the site plausible; target and initial state inside the bounds, the
+/// altitudes in [constraints.altitude_min_m, constraints.altitude_max_m - site elevation] (the
+/// ceiling is above sea level, the planner's altitudes above the site).
+/// @throws std::invalid_argument naming the field.
+void validateScenario(Scenario& s, const PlannerConfig& config);
+
+/// The environment the scenario flies in: makeEnvironment(config, s.wind, s.site_elevation_m).
+/// @throws InputError for an unknown wind or a bad file, std::invalid_argument for a bad site.
+FlightEnvironment makeEnvironment(const PlannerConfig& config, const Scenario& s);
 
 }  // namespace ascent_planner

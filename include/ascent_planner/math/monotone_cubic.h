@@ -14,8 +14,9 @@ struct CurveSample {
 };
 
 /// Monotone piecewise cubic Hermite interpolant (Fritsch & Carlson 1980, the slopes of MATLAB's
-/// pchip). The first derivative is continuous everywhere, the curve never overshoots the data
-/// between two levels, and outside the data range it holds the end value with zero slope.
+/// pchip). The first derivative is continuous inside the data range, the curve never overshoots the
+/// data between two levels, and outside the range it holds the end value with zero slope (at an end
+/// point itself the slope is the one from inside).
 class MonotoneCubic {
  public:
   MonotoneCubic() = default;
@@ -29,6 +30,8 @@ class MonotoneCubic {
   double xMax() const { return x_.back(); }
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
+  /// dy/dx at each abscissa (inside the range; evaluate() reports zero slope outside it).
+  const std::vector<double>& slopes() const { return slope_; }
 
  private:
   std::vector<double> x_, y_, slope_;

@@ -3,6 +3,7 @@
 ///        conditions and bounds.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "ascent_planner/problem/constraint_bounds.h"
@@ -22,9 +23,11 @@ struct Scenario {
   /// A tabulated wind that stops below the target altitude is refused unless this is set; then
   /// its last value is held above the table.
   bool hold_wind_above_profile = false;
-  /// Height of the launch site above sea level, m. Planner altitudes h are above the site; the
-  /// atmosphere, the ceiling and the wind lookup use h + site_elevation_m.
-  double site_elevation_m = 0.0;
+  /// Height of the launch site above sea level, m, when the request (or a command-line flag) sets
+  /// it; empty: the sounding's station elevation or config site.elevation_m (resolveSiteElevation,
+  /// io/config_loader.h). Planner altitudes h are above the site; the atmosphere, the ceiling and
+  /// the wind lookup use h + the resolved elevation (AirshipDynamics::siteElevation()).
+  std::optional<double> site_elevation_m;
   BoundaryConditions boundary;
   ConstraintBounds bounds;
 };

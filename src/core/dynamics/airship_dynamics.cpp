@@ -48,32 +48,67 @@ void validate(const ModelParameters& p) {
   requirePositive(p.atmosphere.gravity_mps2, "atmosphere.gravity_mps2");
 }
 
-AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
-    : AirshipDynamics(p, std::move(wind), nullptr) {}
+namespace {
 
-AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<const ThrustModel> thrust)
+FlightEnvironment completed(FlightEnvironment e, const ModelParameters& p) {
+  if (!e.atmosphere) e.atmosphere = std::make_shared<StandardAtmosphere>(p.atmosphere);
+  if (!e.wind) e.wind = std::make_shared<CalmWind>();
+  checkSiteElevation(e.site_elevation_m);
+  return e;
+}
+
+std::shared_ptr<const ThrustModel> thrustTable(const ModelParameters& p) {
+  validate(p);
+  return std::make_shared<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table);
+}
+
+}  // namespace
+
+LocalThrust::LocalThrust(std::shared_ptr<const ThrustModel> table, AtmosphereModelPtr site_atmosphere)
+    : table_(std::move(table)), atmosphere_(std::move(site_atmosphere)) {}
+
+ThrustSample LocalThrust::maxThrust(double h, double gamma) const {
+  const DensityAltitude d = atmosphere_->densityAltitude(h);
+  ThrustSample t = table_->maxThrust(d.altitude_m, gamma);
+  t.dthrust_dh *= d.daltitude_dh;
+  return t;
+}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
+    : AirshipDynamics(p, FlightEnvironment{std::move(wind), nullptr, 0.0}, thrustTable(p)) {}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, FlightEnvironment environment)
+    : AirshipDynamics(p, std::move(environment), thrustTable(p)) {}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, FlightEnvironment environment,
+                                 std::shared_ptr<const ThrustModel> thrust)
     : parameters_(p),
-      atmosphere_(p.atmosphere),
+      environment_(completed(std::move(environment), p)),
+      atmosphere_(std::make_shared<SiteReferredAtmosphere>(environment_.atmosphere, environment_.site_elevation_m)),
+      wind_(std::make_shared<SiteReferredWind>(environment_.wind, environment_.site_elevation_m)),
       aero_(p.aerodynamics, p.airship.volume_m3),
       mass_(p.airship),
-      thrust_(std::move(thrust)),
-      wind_(wind ? std::move(wind) : std::make_shared<CalmWind>()) {
+      thrust_(std::move(thrust), atmosphere_) {
   validate(p);
-  if (!thrust_)
-    thrust_ = std::make_shared<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table);
 }
 
 AirshipDynamics AirshipDynamics::withWind(WindModelPtr wind) const {
-  return AirshipDynamics(parameters_, std::move(wind), thrust_);
+  FlightEnvironment e = environment_;
+  e.wind = std::move(wind);
+  return AirshipDynamics(parameters_, std::move(e), thrust_.tablePtr());
+}
+
+AirshipDynamics AirshipDynamics::withEnvironment(FlightEnvironment environment) const {
+  return AirshipDynamics(parameters_, std::move(environment), thrust_.tablePtr());
 }
 
 State AirshipDynamics::rates(const State& x, const Control& u) const {
   const double h = x(kAltitude);
-  const AtmosphereSample atm = atmosphere_.at(h);
+  const AtmosphereSample atm = atmosphere_->at(h);
   const WindSample w = wind_->at(h);
   LocalEnvironment<double> env{
       atm.density_kgpm3, mass_.at(atm.density_kgpm3).total_mass_kg, w.north_mps, w.east_mps, w.dnorth_dh,
-      w.deast_dh,        thrust_->maxThrust(h, x(kGamma)).thrust_n};
+      w.deast_dh,        thrust_.maxThrust(h, x(kGamma)).thrust_n};
   return equationsOfMotion<double>(x, u, env, mass_.netWeight(), aero_.referenceArea(), parameters_.aerodynamics.lift,
                                    parameters_.aerodynamics.drag);
 }
@@ -85,9 +120,9 @@ State AirshipDynamics::rates(const State& x, const Control& u, StateMatrix& A, C
   for (int i = 0; i < kStateDim; ++i) xa(i) = AD(x(i), n, i);
   for (int i = 0; i < kControlDim; ++i) ua(i) = AD(u(i), n, kStateDim + i);
   const double h = x(kAltitude);
-  const AtmosphereSample atm = atmosphere_.at(h);
+  const AtmosphereSample atm = atmosphere_->at(h);
   const WindSample w = wind_->at(h);
-  const ThrustSample th = thrust_->maxThrust(h, x(kGamma));
+  const ThrustSample th = thrust_.maxThrust(h, x(kGamma));
   const Derivative& dh = xa(kAltitude).derivatives();
   const MassSample ms = mass_.at(atm.density_kgpm3);
   // Each sub-model contributes its value and its analytic slope (chain rule through h, gamma).
@@ -113,10 +148,10 @@ State AirshipDynamics::rates(const State& x, const Control& u, StateMatrix& A, C
 FlightQuantities AirshipDynamics::quantities(const State& x, const Control& u) const {
   FlightQuantities q;
   const double h = x(kAltitude), V = x(kSpeed), g = x(kGamma), psi = x(kHeading);
-  q.atmosphere = atmosphere_.at(h);
+  q.atmosphere = atmosphere_->at(h);
   q.wind = wind_->at(h);
   q.total_mass_kg = mass_.at(q.atmosphere.density_kgpm3).total_mass_kg;
-  q.max_thrust_n = thrust_->maxThrust(h, g).thrust_n;
+  q.max_thrust_n = thrust_.maxThrust(h, g).thrust_n;
   q.thrust_n = u(kThrottle) * q.max_thrust_n;
   const double qS = 0.5 * q.atmosphere.density_kgpm3 * V * V * aero_.referenceArea();
   q.lift_n = qS * aero_.lift(u(kAlpha)).value;

@@ -1,8 +1,11 @@
 #include "ascent_planner/io/config_loader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <sstream>
 
+#include "ascent_planner/environment/sounding_atmosphere.h"
 #include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/io/wind_profile_loader.h"
 #include "yaml_reader.h"
@@ -73,13 +76,42 @@ void readBounds(const YamlMap& m, ConstraintBounds& b) {
 WindProfileData readProfile(const YamlMap& m, const std::string& name) {
   m.only({"altitude_m", "east_mps", "north_mps"});
   WindProfileData p{name, m.numbers("altitude_m"), m.numbers("east_mps"), m.numbers("north_mps")};
-  if (p.altitude_m.size() < 2) m.fail("needs at least two levels", "altitude_m");
-  if (p.east_mps.size() != p.altitude_m.size()) m.fail("must have as many entries as altitude_m", "east_mps");
-  if (p.north_mps.size() != p.altitude_m.size()) m.fail("must have as many entries as altitude_m", "north_mps");
-  for (std::size_t i = 1; i < p.altitude_m.size(); ++i)
-    if (!(p.altitude_m[i] > p.altitude_m[i - 1]))
-      m.fail("must strictly increase (entry " + std::to_string(i) + ")", "altitude_m");
+  try {
+    validateWindProfile(p.altitude_m, p.east_mps, p.north_mps);
+  } catch (const std::invalid_argument& e) {
+    m.fail(e.what());
+  }
   return p;
+}
+
+/// Eq. 16 must stay plausible over its fit range (coefficients with a typo can reach any value).
+void checkJetStream(const YamlMap& m, const JetStreamParameters& j) {
+  const JetStreamWind w(j);
+  for (double h = j.valid_min_m; h <= j.valid_max_m; h += 10.0) {
+    const WindSample s = w.at(h);
+    const double v = std::max(std::abs(s.east_mps), std::abs(s.north_mps));
+    if (v > kMaxPlausibleWindMps) {
+      std::ostringstream msg;
+      msg << "the polynomial reaches " << v << " m/s at " << h << " m, outside +-" << kMaxPlausibleWindMps << " m/s";
+      m.fail(msg.str());
+    }
+  }
+}
+
+std::shared_ptr<TabulatedWind> table(const WindProfileData& p, double raise_m, double smoothing_scale_m) {
+  std::vector<double> h = p.altitude_m;
+  for (double& v : h) v += raise_m;
+  return std::make_shared<TabulatedWind>(p.name, h, p.east_mps, p.north_mps, smoothing_scale_m);
+}
+
+/// A profile file's wind over altitude above sea level.
+std::shared_ptr<TabulatedWind> fileWind(const LoadedWindProfile& p, const std::string& path, double site_m,
+                                        double smoothing_scale_m) {
+  try {
+    return table(p.wind, p.altitudes_above_sea_level ? 0.0 : site_m, smoothing_scale_m);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path + ": " + e.what());
+  }
 }
 
 }  // namespace
@@ -87,7 +119,8 @@ WindProfileData readProfile(const YamlMap& m, const std::string& name) {
 PlannerConfig parseConfigNode(const YAML::Node& root, const std::string& source) {
   PlannerConfig c;
   const YamlMap top(root, "", source);
-  top.only({"airship", "aerodynamics", "atmosphere", "thrust_table", "wind", "constraints", "initial_state", "target"});
+  top.only({"airship", "aerodynamics", "atmosphere", "thrust_table", "wind", "site", "constraints", "initial_state",
+            "target"});
   readAirship(top.map("airship"), c.model.airship);
 
   const YamlMap aero = top.map("aerodynamics");
@@ -115,7 +148,7 @@ PlannerConfig parseConfigNode(const YAML::Node& root, const std::string& source)
   if (!(g.gamma_max_deg > g.gamma_min_deg)) tt.fail("must exceed gamma_min_deg", "gamma_max_deg");
 
   const YamlMap wind = top.map("wind");
-  wind.only({"default", "jet_stream", "profiles"});
+  wind.only({"default", "jet_stream", "profiles", "smoothing_scale_m"});
   const YamlMap js = wind.map("jet_stream");
   js.only(
       {"mean_altitude_m", "std_altitude_m", "valid_min_m", "valid_max_m", "east_coefficients", "north_coefficients"});
@@ -127,6 +160,9 @@ PlannerConfig parseConfigNode(const YAML::Node& root, const std::string& source)
   if (!(j.valid_max_m > j.valid_min_m)) js.fail("must exceed valid_min_m", "valid_max_m");
   j.east = toArray<8>(js.numbers("east_coefficients", 8));
   j.north = toArray<8>(js.numbers("north_coefficients", 8));
+  checkJetStream(js, j);
+  c.wind.smoothing_scale_m = wind.nonNegative("smoothing_scale_m");
+  if (c.wind.smoothing_scale_m > 10000.0) wind.fail("must not exceed 10000 m", "smoothing_scale_m");
   if (wind.has("profiles") && !wind.require("profiles").IsNull()) {
     const YamlMap profiles = wind.map("profiles");
     for (const auto& kv : profiles.node()) {
@@ -135,6 +171,15 @@ PlannerConfig parseConfigNode(const YAML::Node& root, const std::string& source)
     }
   }
   c.wind.default_model = wind.text("default");
+
+  const YamlMap site = top.map("site");
+  site.only({"elevation_m"});
+  c.site.elevation_m = site.number("elevation_m");
+  try {
+    checkSiteElevation(c.site.elevation_m, site.qualified("elevation_m"));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source + ": " + e.what());
+  }
 
   const YamlMap cons = top.map("constraints");
   readBounds(cons, c.bounds);
@@ -177,12 +222,12 @@ PlannerConfig parseConfig(const std::string& yaml_text, const std::string& sourc
   return parseConfigNode(root, source);
 }
 
-WindModelPtr makeWind(const WindConfig& config, const std::string& name) {
+WindModelPtr makeWind(const WindConfig& config, const std::string& name, double site_elevation_m) {
   if (name == "none" || name == "calm") return std::make_shared<CalmWind>();
   if (name == "jet_stream") return std::make_shared<JetStreamWind>(config.jet_stream);
   if (name.rfind("file:", 0) == 0) {  // a sounding or CSV profile file (wind_profile_loader.h)
-    const LoadedWindProfile p = loadWindProfile(name.substr(5));
-    return std::make_shared<TabulatedWind>(p.wind.name, p.wind.altitude_m, p.wind.east_mps, p.wind.north_mps);
+    const std::string path = name.substr(5);
+    return fileWind(loadWindProfile(path), path, site_elevation_m, config.smoothing_scale_m);
   }
   const std::string key = name.rfind("profile:", 0) == 0 ? name.substr(8) : name;
   const auto it = config.profiles.find(key);
@@ -191,8 +236,47 @@ WindModelPtr makeWind(const WindConfig& config, const std::string& name) {
     for (const auto& kv : config.profiles) known += ", profile:" + kv.first;
     throw InputError("unknown wind model '" + name + "' (known: " + known + ")");
   }
-  const WindProfileData& p = it->second;
-  return std::make_shared<TabulatedWind>(p.name, p.altitude_m, p.east_mps, p.north_mps);
+  try {
+    return table(it->second, site_elevation_m, config.smoothing_scale_m);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("wind profile '" + key + "': " + e.what());
+  }
+}
+
+double resolveSiteElevation(std::optional<double> requested_m, std::optional<double> station_elevation_m,
+                            const PlannerConfig& config) {
+  if (requested_m) {
+    checkSiteElevation(*requested_m);
+    return *requested_m;
+  }
+  if (station_elevation_m) return *station_elevation_m;
+  return config.site.elevation_m;
+}
+
+FlightEnvironment makeEnvironment(const PlannerConfig& config, const std::string& wind_name,
+                                  std::optional<double> site_elevation_m) {
+  FlightEnvironment e;
+  if (wind_name.rfind("file:", 0) == 0) {
+    const std::string path = wind_name.substr(5);
+    const LoadedWindProfile p = loadWindProfile(path);
+    e.site_elevation_m = resolveSiteElevation(site_elevation_m, p.station_elevation_m, config);
+    e.wind = fileWind(p, path, e.site_elevation_m, config.wind.smoothing_scale_m);
+    if (p.air.size() >= 2) {
+      SoundingLevels air = p.air;
+      if (!p.altitudes_above_sea_level)
+        for (double& h : air.altitude_m) h += e.site_elevation_m;
+      try {
+        e.atmosphere = std::make_shared<SoundingAtmosphere>(path, air, config.model.atmosphere);
+      } catch (const std::invalid_argument& err) {
+        throw InputError(path + ": " + err.what());
+      }
+    }
+  } else {
+    e.site_elevation_m = resolveSiteElevation(site_elevation_m, std::nullopt, config);
+    e.wind = makeWind(config.wind, wind_name, e.site_elevation_m);
+  }
+  if (!e.atmosphere) e.atmosphere = std::make_shared<StandardAtmosphere>(config.model.atmosphere);
+  return e;
 }
 
 }  // namespace ascent_planner

@@ -1,9 +1,11 @@
 #include "ascent_planner/io/scenario_loader.h"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "ascent_planner/environment/tabulated_wind.h"
+#include "ascent_planner/math/angles.h"
 #include "yaml_reader.h"
 
 namespace ascent_planner {
@@ -69,7 +71,7 @@ Scenario readScenario(const YamlMap& m, const std::string& name, const PlannerCo
     if (c.has("propulsive_power_max_w")) b.propulsive_power_max_w = c.positive("propulsive_power_max_w");
   }
   try {
-    validateScenario(s, base.wind);
+    validateScenario(s, base);
   } catch (const std::exception& e) {
     m.fail(e.what());
   }
@@ -107,47 +109,75 @@ ScenarioSet parseScenarios(const std::string& yaml_text, const PlannerConfig& ba
   return parseScenarioNode(root, base, source);
 }
 
-void validateScenario(const Scenario& s, const WindConfig& winds) {
+FlightEnvironment makeEnvironment(const PlannerConfig& config, const Scenario& s) {
+  return makeEnvironment(config, s.wind, s.site_elevation_m);
+}
+
+void validateScenario(Scenario& s, const PlannerConfig& config) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  auto num = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
   if (!std::isfinite(s.xi) || s.xi < 0.0) fail("xi must be finite and >= 0");
   if (!std::isfinite(s.eta) || s.eta < 0.0) fail("eta must be finite and >= 0");
   if (s.xi == 0.0 && s.eta == 0.0) fail("xi and eta cannot both be 0 (the cost would be zero)");
-  WindModelPtr wind;
-  try {
-    wind = makeWind(winds, s.wind);
-  } catch (const std::exception& e) {
-    fail(std::string("wind: ") + e.what());
-  }
-  if (const auto* table = dynamic_cast<const TabulatedWind*>(wind.get()))
-    if (table->maxAltitude() < s.boundary.target_altitude_m && !s.hold_wind_above_profile)
-      fail("wind: profile " + s.wind + " ends at " + std::to_string(table->maxAltitude()) +
-           " m, below the target altitude; allow holding its last value (hold_wind) or use a longer profile");
   const ConstraintBounds& b = s.bounds;
-  const BoundaryConditions& bc = s.boundary;
-  if (!std::isfinite(bc.target_altitude_m) || bc.target_altitude_m < b.altitude_min_m ||
-      bc.target_altitude_m > b.altitude_max_m)
-    fail("target.altitude_m " + std::to_string(bc.target_altitude_m) + " is outside [" +
-         std::to_string(b.altitude_min_m) + ", " + std::to_string(b.altitude_max_m) +
-         "] m (the ceiling is constraints.altitude_max_m)");
+  BoundaryConditions& bc = s.boundary;
+  State& x = bc.initial;
+  // Angles first: a non-finite or absurd angle must not reach the arithmetic below or the solver.
+  auto heading = [&](double& a, const char* field) {
+    if (!std::isfinite(a) || std::abs(a) > kMaxInputAngleRad)
+      fail(std::string(field) + " = " + num(a) + " rad is not a plausible heading (finite, |heading| <= " +
+           num(kMaxInputAngleRad) + " rad)");
+    a = wrapToTwoPi(a);
+  };
+  heading(bc.target_heading_rad, "target.heading");
+  heading(x(kHeading), "initial_state.heading");
+  auto gamma = [&](double a, const char* field) {
+    if (!std::isfinite(a) || std::abs(a) >= kPi / 2.0)
+      fail(std::string(field) + " = " + num(a) + " rad must be finite and within +-90 deg");
+    if (s.gamma_limit && std::abs(a) > b.gamma_max_rad + 1e-12)
+      fail(std::string(field) + " = " + num(rad2deg(a)) + " deg is outside the flight-path-angle limit +-" +
+           num(rad2deg(b.gamma_max_rad)) + " deg");
+  };
+  gamma(bc.target_gamma_rad, "target.gamma");
+  gamma(x(kGamma), "initial_state.gamma");
+  if (!x.allFinite()) fail("initial_state has a value that is not finite");
+
+  FlightEnvironment env;
+  try {
+    env = makeEnvironment(config, s);
+  } catch (const InputError& e) {
+    fail(std::string("wind: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  const double site = env.site_elevation_m;
+  if (const auto* table = dynamic_cast<const TabulatedWind*>(env.wind.get()))
+    if (table->maxAltitude() < bc.target_altitude_m + site && !s.hold_wind_above_profile)
+      fail("wind: profile " + s.wind + " ends at " + num(table->maxAltitude()) + " m above sea level, below the target (" +
+           num(bc.target_altitude_m + site) + " m); allow holding its last value (hold_wind) or use a longer profile");
+  // The ceiling is above sea level; the planner's altitudes are above the site.
+  const double ceiling = b.altitude_max_m - site;
+  const std::string range = "[" + num(b.altitude_min_m) + ", " + num(ceiling) +
+                            "] m above the site (the ceiling constraints.altitude_max_m = " + num(b.altitude_max_m) +
+                            " m above sea level, less the site elevation " + num(site) + " m)";
+  if (!std::isfinite(bc.target_altitude_m) || bc.target_altitude_m < b.altitude_min_m || bc.target_altitude_m > ceiling)
+    fail("target.altitude_m = " + num(bc.target_altitude_m) + " is outside " + range);
   if (!std::isfinite(bc.target_north_m) || bc.target_north_m < b.north_min_m || bc.target_north_m > b.north_max_m)
     fail("target.north_m is outside the airspace");
   if (!std::isfinite(bc.target_east_m) || bc.target_east_m < b.east_min_m || bc.target_east_m > b.east_max_m)
     fail("target.east_m is outside the airspace");
-  if (!std::isfinite(bc.target_heading_rad)) fail("target.heading_deg must be finite");
-  if (!std::isfinite(bc.target_gamma_rad) || (s.gamma_limit && std::abs(bc.target_gamma_rad) > b.gamma_max_rad))
-    fail("target.gamma_deg is outside the flight-path-angle limit");
-  const State& x = bc.initial;
-  if (!x.allFinite()) fail("initial_state has a value that is not finite");
   if (x(kSpeed) <= b.speed_min_mps || x(kSpeed) > b.speed_max_mps)
     fail("initial_state.speed_mps is outside (speed_min, speed_max]");
-  if (x(kAltitude) < b.altitude_min_m || x(kAltitude) > b.altitude_max_m)
-    fail("initial_state.altitude_m is outside the altitude bounds");
+  if (x(kAltitude) < b.altitude_min_m || x(kAltitude) > ceiling)
+    fail("initial_state.altitude_m = " + num(x(kAltitude)) + " is outside " + range);
   if (x(kNorth) < b.north_min_m || x(kNorth) > b.north_max_m) fail("initial_state.north_m is outside the airspace");
   if (x(kEast) < b.east_min_m || x(kEast) > b.east_max_m) fail("initial_state.east_m is outside the airspace");
   if (std::abs(x(kSpeed) * std::sin(x(kGamma))) > b.climb_rate_max_mps)
     fail("initial_state climb rate exceeds climb_rate_max_mps");
-  if (s.gamma_limit && std::abs(x(kGamma)) > b.gamma_max_rad + 1e-12)
-    fail("initial_state.gamma_deg is outside the flight-path-angle limit");
 }
 
 }  // namespace ascent_planner

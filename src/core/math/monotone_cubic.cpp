@@ -47,11 +47,11 @@ MonotoneCubic::MonotoneCubic(std::vector<double> x, std::vector<double> y) : x_(
 CurveSample MonotoneCubic::evaluate(double xq) const {
   CurveSample s;
   if (x_.empty()) return s;
-  if (xq <= x_.front()) {
+  if (xq < x_.front()) {
     s.value = y_.front();
     return s;
   }
-  if (xq >= x_.back()) {
+  if (xq > x_.back()) {
     s.value = y_.back();
     return s;
   }
