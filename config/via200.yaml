@@ -31,7 +31,7 @@ thrust_table:                   # grid of the trimmed-flight T_max(h, gamma) (Fi
 
 wind:
   default: jet_stream           # none | jet_stream | profile:<name>
-  smoothing_scale_m: 1000.0     # tabulated profiles are smoothed over this vertical scale (knot spacing of a
+  smoothing_scale_m: 2000.0     # tabulated profiles are smoothed over this vertical scale (knot spacing of a
                                 # least-squares spline) before planning; 0: the raw profile (docs/WINDS.md)
   jet_stream:                   # Eq. 16, fall season; h_bar = (h - mean) / std
     mean_altitude_m: 12135.0

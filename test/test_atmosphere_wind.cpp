@@ -206,7 +206,8 @@ TEST(SmoothingSpline, IsC2InsideAndC1AcrossTheEnds) {
 }
 
 TEST(TabulatedWind, ZeroScaleIsTheRawProfileAndAPositiveOneIsSmoothed) {
-  const std::vector<double> h = {0, 300, 600, 900, 1200, 1500, 1800}, e = {0, 10, 0, 10, 0, 10, 0}, n = {1, 1, 1, 1, 1, 1, 1};
+  const std::vector<double> h = {0, 300, 600, 900, 1200, 1500, 1800}, e = {0, 10, 0, 10, 0, 10, 0},
+                            n = {1, 1, 1, 1, 1, 1, 1};
   const TabulatedWind raw("r", h, e, n), smooth("s", h, e, n, 1000.0);
   for (double q = 0.0; q <= 1800.0; q += 50.0) {
     EXPECT_EQ(raw.at(q).east_mps, raw.rawAt(q).east_mps);
@@ -263,8 +264,10 @@ TEST(SoundingAtmosphere, LevelsAreExactAndTheTopBlendsIntoTheIsa) {
     const double Tv = virtualTemperature(l.temperature_k[i], l.pressure_pa[i], l.dew_point_k[i]);
     EXPECT_NEAR(a.at(l.altitude_m[i]).density_kgpm3, l.pressure_pa[i] / (R * Tv), 1e-12);
     EXPECT_NEAR(a.at(l.altitude_m[i]).pressure_pa, l.pressure_pa[i], 1e-6);
-    if (std::isnan(l.dew_point_k[i])) EXPECT_EQ(Tv, l.temperature_k[i]);
-    else EXPECT_GT(Tv, l.temperature_k[i]);  // moist air is lighter
+    if (std::isnan(l.dew_point_k[i]))
+      EXPECT_EQ(Tv, l.temperature_k[i]);
+    else
+      EXPECT_GT(Tv, l.temperature_k[i]);  // moist air is lighter
   }
   // Continuous value and slope at the top, the ISA one blend length above it, the ratio held below.
   const double top = a.maxAltitude(), L = SoundingAtmosphere::kDefaultBlendLengthM, e = 1e-6;
@@ -278,7 +281,7 @@ TEST(SoundingAtmosphere, LevelsAreExactAndTheTopBlendsIntoTheIsa) {
   }
   const double ratio0 = a.at(1300.0).density_kgpm3 / a.isa().at(1300.0).density_kgpm3;
   EXPECT_NEAR(a.at(500.0).density_kgpm3 / a.isa().at(500.0).density_kgpm3, ratio0, 1e-12);
-  EXPECT_LT(ratio0, 0.99);  // 8 K warmer than the ISA: lighter
+  EXPECT_LT(ratio0, 0.99);                           // 8 K warmer than the ISA: lighter
   for (double x = 400.0; x < 20000.0; x += 433.0) {  // d(rho)/dh everywhere, inside and out
     const double d = 1e-2;
     EXPECT_NEAR(a.at(x).ddensity_dh, (a.at(x + d).density_kgpm3 - a.at(x - d).density_kgpm3) / (2 * d),
@@ -289,8 +292,8 @@ TEST(SoundingAtmosphere, LevelsAreExactAndTheTopBlendsIntoTheIsa) {
     const DensityAltitude d = a.densityAltitude(x);
     EXPECT_NEAR(a.isa().at(d.altitude_m).density_kgpm3, a.at(x).density_kgpm3, 1e-12);
     const double dd = 1e-2;
-    EXPECT_NEAR(d.daltitude_dh, (a.densityAltitude(x + dd).altitude_m - a.densityAltitude(x - dd).altitude_m) / (2 * dd),
-                1e-6);
+    EXPECT_NEAR(d.daltitude_dh,
+                (a.densityAltitude(x + dd).altitude_m - a.densityAltitude(x - dd).altitude_m) / (2 * dd), 1e-6);
   }
 }
 
@@ -372,7 +375,8 @@ TEST(LaunchSite, AtmosphereWindAndThrustAreReadAtTheAltitudeAboveSeaLevel) {
     EXPECT_EQ(q.atmosphere.temperature_k, StandardAtmosphere().at(h + 1300.0).temperature_k);
   }
   // A profile given above the site stays above the site: raised by the elevation, looked up at h + elevation.
-  const AirshipDynamics table(c.model, FlightEnvironment{makeWind(c.wind, "profile:paper_fall_2km", 1300.0), nullptr, 1300.0});
+  const AirshipDynamics table(c.model,
+                              FlightEnvironment{makeWind(c.wind, "profile:paper_fall_2km", 1300.0), nullptr, 1300.0});
   const WindModelPtr plain = makeWind(c.wind, "profile:paper_fall_2km");
   for (double h : {0.0, 7000.0, 12000.0}) EXPECT_NEAR(table.wind().at(h).east_mps, plain->at(h).east_mps, 1e-9);
   EXPECT_THROW(AirshipDynamics(c.model, FlightEnvironment{nullptr, nullptr, 1e300}), std::invalid_argument);

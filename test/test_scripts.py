@@ -137,6 +137,71 @@ class ReproducePaper(unittest.TestCase):
             self.assertAlmostEqual(east[1], max(cols["east_m"]) / 1e3, places=1)
 
 
+SOUNDING = os.path.join(ROOT, "../shared/data/soundings/camborne-03808-2012-06-22-12Z.txt")
+
+
+class WindsCommandLine(unittest.TestCase):
+    """`wind`, `environment` and `trim` with a sounding and a launch site, and plot_wind (docs/WINDS.md)."""
+
+    def test_wind_prints_the_planned_and_the_raw_profile(self):
+        r = run("wind", "--wind-profile", SOUNDING, "--step-m", "1000")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lines = r.stdout.splitlines()
+        self.assertEqual(lines[0], "altitude_m,wind_east_mps,wind_north_mps,dwind_east_dh,dwind_north_dh,"
+                                   "raw_wind_east_mps,raw_wind_north_mps,raw_dwind_east_dh,raw_dwind_north_dh")
+        rows = [list(map(float, l.split(","))) for l in lines[1:]]
+        self.assertEqual(rows[0][0], 0.0)  # altitudes above the station (88 m)
+        self.assertGreater(rows[-1][0], 33000.0 - 88.0 - 1000.0)
+        self.assertTrue(any(abs(r[1] - r[5]) > 0.1 for r in rows))  # smoothed differs from raw
+        self.assertIn("site 88 m", r.stderr)
+
+    def test_environment_prints_the_sounding_and_the_isa_and_honours_the_site(self):
+        r = run("environment", "--wind-profile", SOUNDING, "--altitude-m", "12000")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d = json.loads(r.stdout)
+        self.assertEqual(d["site_elevation_m"], 88.0)
+        self.assertIn("sounding:", d["atmosphere_model"])
+        self.assertLess(d["density_kgpm3"], d["isa"]["density_kgpm3"])  # the day is warmer than the ISA there
+        self.assertAlmostEqual(d["density_vs_isa_percent"],
+                               100 * (d["density_kgpm3"] / d["isa"]["density_kgpm3"] - 1), places=9)
+        low = json.loads(run("environment", "--altitude-m", "0", "--site-elevation-m", "1300").stdout)
+        sea = json.loads(run("environment", "--altitude-m", "1300").stdout)
+        self.assertEqual(low["density_kgpm3"], sea["density_kgpm3"])
+        self.assertEqual(low["altitude_asl_m"], 1300.0)
+        r = run("environment", "--step-m", "2000", "--wind-profile", SOUNDING)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(r.stdout.startswith("altitude_m,altitude_asl_m,density_kgpm3,temperature_k,pressure_pa,"
+                                            "isa_density_kgpm3,isa_temperature_k,isa_pressure_pa\n"))
+        for args in (["environment"], ["environment", "--altitude-m", "0", "--step-m", "100"],
+                     ["environment", "--altitude-m", "0", "--site-elevation-m", "1e300"]):
+            r = run(*args)
+            self.assertNotEqual(r.returncode, 0, args)
+            self.assertTrue(r.stderr.strip(), args)
+
+    def test_trim_at_a_site_is_the_trim_at_the_altitude_above_sea_level(self):
+        site = json.loads(run("trim", "--altitude-m", "18700", "--gamma-deg", "0", "--site-elevation-m", "1300").stdout)
+        sea = json.loads(run("trim", "--altitude-m", "20000", "--gamma-deg", "0").stdout)
+        self.assertEqual(site["altitude_asl_m"], 20000.0)
+        self.assertAlmostEqual(site["speed_mps"], sea["speed_mps"], places=9)
+
+    def test_plot_wind_draws_winds_and_atmospheres(self):
+        with tempfile.TemporaryDirectory() as d:
+            wind, air = os.path.join(d, "w.csv"), os.path.join(d, "a.csv")
+            with open(wind, "w") as f:
+                f.write(run("wind", "--wind-profile", SOUNDING, "--step-m", "500").stdout)
+            with open(air, "w") as f:
+                f.write(run("environment", "--wind-profile", SOUNDING, "--step-m", "500").stdout)
+            for args in ([wind + ":Camborne"], ["--density", air + ":Camborne"]):
+                out = os.path.join(d, "f.png")
+                r = subprocess.run([PY, os.path.join(ROOT, "scripts/plot_wind"), "--out", out, *args],
+                                   capture_output=True, text=True)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertGreater(os.path.getsize(out), 1000)
+            r = subprocess.run([PY, os.path.join(ROOT, "scripts/plot_wind"), "--density", "--out",
+                                os.path.join(d, "g.png"), wind], capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("missing column", r.stderr)
+
 def main():
     # Optional positional argument: where to write the JUnit XML (catkin's run_tests.py owns the
     # dashed options of the command line).

@@ -6,9 +6,9 @@
 
 #include "ascent_planner/environment/sounding_atmosphere.h"
 #include "ascent_planner/environment/tabulated_wind.h"
-#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
+#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/planner/ascent_planner.h"
 #include "test_helpers.h"
 
@@ -279,7 +279,8 @@ TEST(SoundingProfile, APlanWithTheSharedSoundingConvergesOrFailsWithAReason) {
 }
 
 TEST(SoundingProfile, AProfileBelowTheTargetNeedsHold) {
-  const std::string path = writeTemp("short_profile.csv", "altitude_m,wind_east_mps,wind_north_mps\n0,1,0\n10000,10,0\n");
+  const std::string path =
+      writeTemp("short_profile.csv", "altitude_m,wind_east_mps,wind_north_mps\n0,1,0\n10000,10,0\n");
   Scenario sc = case2In("file:" + path);
   EXPECT_NE(scenarioError(sc).find("hold_wind"), std::string::npos);
   sc.hold_wind_above_profile = true;
@@ -325,10 +326,9 @@ TEST(LaunchSite, TheCeilingAboveTheSiteIsTheCeilingAboveSeaLevelLessTheElevation
       << scenarioError(sc);
   // From a sounding at a 1,300 m station the same target is out of reach without a request.
   const std::string high = writeTemp(
-      "high_station.txt",
-      sounding({"  870.0   1300   15.0    5.0     50   5.00    270     10  300.0  315.0  301.0",
-                "   30.0  23500  -50.0  -80.0      5   0.01    270     20  700.0  700.0  700.0"},
-               "1300.0"));
+      "high_station.txt", sounding({"  870.0   1300   15.0    5.0     50   5.00    270     10  300.0  315.0  301.0",
+                                    "   30.0  23500  -50.0  -80.0      5   0.01    270     20  700.0  700.0  700.0"},
+                                   "1300.0"));
   sc = case2In("file:" + high);
   sc.hold_wind_above_profile = true;
   sc.boundary.target_altitude_m = 23000.0;
@@ -382,12 +382,13 @@ TEST(Sounding, ImplausibleValuesAreRejectedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(err("  900.0   1000    5.0    9.0     70   4.00    180     10  287.0  299.0  288.0").find("t:8: DWPT"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] {
-              parseSounding(sounding({ok1, "  900.0   1000    5.0    0.0     70   4.00    180     10  287.0  299.0  288.0"},
-                                     "1e300"),
-                            "t");
-            }).find("Station elevation"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] {
+        parseSounding(
+            sounding({ok1, "  900.0   1000    5.0    0.0     70   4.00    180     10  287.0  299.0  288.0"}, "1e300"),
+            "t");
+      }).find("Station elevation"),
+      std::string::npos);
   // Without a station elevation line the first level is the station.
   std::string text = sounding({ok1, "  900.0   1000    5.0    0.0     70   4.00    180     10  287.0  299.0  288.0"});
   text = text.substr(0, text.find("         Station elevation"));
@@ -396,13 +397,15 @@ TEST(Sounding, ImplausibleValuesAreRejectedWithTheirLine) {
 
 TEST(CsvProfile, ImplausibleWindsAndHalfAnAtmosphereAreRejectedWithTheirLine) {
   const std::string head = "altitude_m,wind_east_mps,wind_north_mps\n0,1,2\n";
-  EXPECT_NE(errorOf([&] { parseCsvProfile(head + "1000,1e300,3\n", "c"); })
-                .find("c:3: wind_east_mps = 1e+300 m/s is outside +-150 m/s"),
+  EXPECT_NE(errorOf([&] {
+              parseCsvProfile(head + "1000,1e300,3\n", "c");
+            }).find("c:3: wind_east_mps = 1e+300 m/s is outside +-150 m/s"),
             std::string::npos);
   EXPECT_NE(errorOf([&] { parseCsvProfile(head + "1000,3,-151\n", "c"); }).find("c:3: wind_north_mps"),
             std::string::npos);
-  EXPECT_NE(errorOf([&] { parseCsvProfile("altitude_m,wind_east_mps,wind_north_mps,temperature_k\n0,1,2,288\n", "c"); })
-                .find("c:1: temperature_k and pressure_pa come together"),
+  EXPECT_NE(errorOf([&] {
+              parseCsvProfile("altitude_m,wind_east_mps,wind_north_mps,temperature_k\n0,1,2,288\n", "c");
+            }).find("c:1: temperature_k and pressure_pa come together"),
             std::string::npos);
   EXPECT_NE(errorOf([&] {
               parseCsvProfile(

@@ -12,11 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "ascent_planner/dynamics/control_schedule.h"
-#include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/dynamics/simulation.h"
-#include "ascent_planner/io/wind_profile_loader.h"
+#include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
+#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/planner/ascent_planner.h"
 #include "ascent_planner/vehicle/trim_solver.h"
 #include "cli_common.h"
@@ -67,8 +67,8 @@ int runTrim(const CommonOptions& o, double h, double gamma_deg, double speed, st
   const double h_asl = h + env.site_elevation_m;
   const DensityAltitude d = env.atmosphere->densityAltitude(h_asl);
   const TrimSolver trim(c.model.airship, c.model.aerodynamics, c.model.atmosphere);
-  const TrimPoint p =
-      speed > 0.0 ? trim.solveAtSpeed(d.altitude_m, deg2rad(gamma_deg), speed) : trim.solve(d.altitude_m, deg2rad(gamma_deg));
+  const TrimPoint p = speed > 0.0 ? trim.solveAtSpeed(d.altitude_m, deg2rad(gamma_deg), speed)
+                                  : trim.solve(d.altitude_m, deg2rad(gamma_deg));
   if (!p.converged) {
     std::cerr << "error: trim did not converge at altitude " << h << " m, gamma " << gamma_deg << " deg\n";
     return 3;
@@ -112,24 +112,25 @@ int runEnvironment(const CommonOptions& o, std::optional<double> h_opt, double s
   const double h = *h_opt;
   const AtmosphereSample a = model.atmosphere().at(h), i = isa.at(h + site_m);
   const WindSample w = model.wind().at(h);
-  json j = {{"altitude_m", h},
-            {"site_elevation_m", site_m},
-            {"altitude_asl_m", h + site_m},
-            {"wind_model", model.wind().name()},
-            {"atmosphere_model", model.atmosphere().name()},
-            {"density_kgpm3", a.density_kgpm3},
-            {"temperature_k", a.temperature_k},
-            {"pressure_pa", a.pressure_pa},
-            {"ddensity_dh", a.ddensity_dh},
-            {"isa", {{"density_kgpm3", i.density_kgpm3}, {"temperature_k", i.temperature_k}, {"pressure_pa", i.pressure_pa}}},
-            {"density_vs_isa_percent", 100.0 * (a.density_kgpm3 / i.density_kgpm3 - 1.0)},
-            {"wind_east_mps", w.east_mps},
-            {"wind_north_mps", w.north_mps},
-            {"dwind_east_dh", w.deast_dh},
-            {"dwind_north_dh", w.dnorth_dh},
-            {"total_mass_kg", model.mass().at(a.density_kgpm3).total_mass_kg},
-            {"net_weight_n", model.mass().netWeight()},
-            {"max_thrust_level_n", model.thrust().maxThrust(h, 0.0).thrust_n}};
+  json j = {
+      {"altitude_m", h},
+      {"site_elevation_m", site_m},
+      {"altitude_asl_m", h + site_m},
+      {"wind_model", model.wind().name()},
+      {"atmosphere_model", model.atmosphere().name()},
+      {"density_kgpm3", a.density_kgpm3},
+      {"temperature_k", a.temperature_k},
+      {"pressure_pa", a.pressure_pa},
+      {"ddensity_dh", a.ddensity_dh},
+      {"isa", {{"density_kgpm3", i.density_kgpm3}, {"temperature_k", i.temperature_k}, {"pressure_pa", i.pressure_pa}}},
+      {"density_vs_isa_percent", 100.0 * (a.density_kgpm3 / i.density_kgpm3 - 1.0)},
+      {"wind_east_mps", w.east_mps},
+      {"wind_north_mps", w.north_mps},
+      {"dwind_east_dh", w.deast_dh},
+      {"dwind_north_dh", w.dnorth_dh},
+      {"total_mass_kg", model.mass().at(a.density_kgpm3).total_mass_kg},
+      {"net_weight_n", model.mass().netWeight()},
+      {"max_thrust_level_n", model.thrust().maxThrust(h, 0.0).thrust_n}};
   std::cout << j.dump(2) << std::endl;
   return 0;
 }
@@ -231,16 +232,19 @@ int runWind(const CommonOptions& o, double step_m, std::optional<double> site) {
               << " levels with pressure and temperature, " << p.skipped_rows << " rows skipped (missing fields), "
               << p.duplicate_rows << " duplicate heights dropped\n";
   }
-  std::cerr << "site " << site_m << " m above sea level; altitudes above it; "
-            << (table ? "smoothed over " + std::to_string(table->smoothingScale()) + " m" : std::string("not tabulated"))
-            << "\n";
+  std::cerr << "site " << site_m << " m above sea level; altitudes above it; ";
+  if (table)
+    std::cerr << "wind_*: smoothed over " << table->smoothingScale()
+              << " m (wind.smoothing_scale_m), raw_*: the levels\n";
+  else
+    std::cerr << "not tabulated (raw_* = wind_*)\n";
   std::printf(
       "altitude_m,wind_east_mps,wind_north_mps,dwind_east_dh,dwind_north_dh,raw_wind_east_mps,raw_wind_north_mps,"
       "raw_dwind_east_dh,raw_dwind_north_dh\n");
   for (double h = 0.0; h <= top + 1e-9; h += step_m) {
     const WindSample s = env.wind->at(h + site_m), r = table ? table->rawAt(h + site_m) : s;
-    std::printf("%.1f,%.6f,%.6f,%.8f,%.8f,%.6f,%.6f,%.8f,%.8f\n", h, s.east_mps, s.north_mps, s.deast_dh,
-                s.dnorth_dh, r.east_mps, r.north_mps, r.deast_dh, r.dnorth_dh);
+    std::printf("%.1f,%.6f,%.6f,%.8f,%.8f,%.6f,%.6f,%.8f,%.8f\n", h, s.east_mps, s.north_mps, s.deast_dh, s.dnorth_dh,
+                r.east_mps, r.north_mps, r.deast_dh, r.dnorth_dh);
   }
   return 0;
 }
@@ -310,14 +314,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.5, 60.0));
   addSite(trim, trim_site);
 
-  CLI::App* env = app.add_subcommand(
-      "environment", "atmosphere (the sounding's with --wind-profile, and the ISA), wind and total mass at an "
-                     "altitude; prints JSON (or, with --step-m, the atmosphere over altitude as CSV)");
+  CLI::App* env =
+      app.add_subcommand("environment",
+                         "atmosphere (the sounding's with --wind-profile, and the ISA), wind and total mass at an "
+                         "altitude; prints JSON (or, with --step-m, the atmosphere over altitude as CSV)");
   addCommon(env, env_o);
-  CLI::Option* env_alt =
-      env->add_option_function<double>(
-             "--altitude-m", [&env_h](double v) { env_h = v; }, "altitude above the launch site, m")
-          ->check(CLI::Range(-500.0, 32000.0));
+  CLI::Option* env_alt = env->add_option_function<double>(
+                                "--altitude-m", [&env_h](double v) { env_h = v; }, "altitude above the launch site, m")
+                             ->check(CLI::Range(-500.0, 32000.0));
   CLI::Option* env_grid =
       env->add_option("--step-m", env_step, "print altitude_m,altitude_asl_m,density_kgpm3,... every STEP m as CSV")
           ->check(CLI::Range(1.0, 10000.0));

@@ -19,9 +19,9 @@ constexpr double kMaxSiteElevationM = 6000.0;
 /// planner's altitude h is above the site (h = 0 on the ground); the air is looked up at
 /// h + site_elevation_m (AirshipDynamics does it).
 struct FlightEnvironment {
-  WindModelPtr wind;               ///< nullptr: calm air
-  AtmosphereModelPtr atmosphere;   ///< nullptr: the ISA of the model's parameters
-  double site_elevation_m = 0.0;   ///< m above sea level
+  WindModelPtr wind;              ///< nullptr: calm air
+  AtmosphereModelPtr atmosphere;  ///< nullptr: the ISA of the model's parameters
+  double site_elevation_m = 0.0;  ///< m above sea level
 };
 
 /// @throws std::invalid_argument "<field> must be finite and in [-500, 6000] m (got ...)".

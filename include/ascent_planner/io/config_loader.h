@@ -10,8 +10,8 @@
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/environment/flight_environment.h"
 #include "ascent_planner/environment/jet_stream_wind.h"
-#include "ascent_planner/problem/constraint_bounds.h"
 #include "ascent_planner/io/input_error.h"
+#include "ascent_planner/problem/constraint_bounds.h"
 
 namespace ascent_planner {
 

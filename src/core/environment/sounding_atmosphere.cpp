@@ -18,7 +18,8 @@ struct LogSlopes {
   double rho, p, T;
 };
 LogSlopes isaLogSlopes(const AtmosphereSample& s, const AtmosphereParameters& a) {
-  const double rho = s.ddensity_dh / s.density_kgpm3, p = -a.gravity_mps2 / (a.gas_constant_j_per_kg_k * s.temperature_k);
+  const double rho = s.ddensity_dh / s.density_kgpm3,
+               p = -a.gravity_mps2 / (a.gas_constant_j_per_kg_k * s.temperature_k);
   return {rho, p, p - rho};
 }
 
@@ -48,7 +49,8 @@ SoundingAtmosphere::SoundingAtmosphere(std::string source, const SoundingLevels&
   const std::size_t n = l.altitude_m.size();
   if (n < 2) throw std::invalid_argument("sounding levels: need at least two levels with pressure and temperature");
   if (l.pressure_pa.size() != n || l.temperature_k.size() != n || l.dew_point_k.size() != n)
-    throw std::invalid_argument("sounding levels: altitude_m, pressure_pa, temperature_k and dew_point_k differ in size");
+    throw std::invalid_argument(
+        "sounding levels: altitude_m, pressure_pa, temperature_k and dew_point_k differ in size");
   if (!std::isfinite(blend_length_m) || !(blend_length_m > 0.0))
     throw std::invalid_argument("sounding levels: blend length must be positive");
   std::vector<double> log_rho(n), log_p(n);

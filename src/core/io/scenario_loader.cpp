@@ -129,8 +129,8 @@ void validateScenario(Scenario& s, const PlannerConfig& config) {
   // Angles first: a non-finite or absurd angle must not reach the arithmetic below or the solver.
   auto heading = [&](double& a, const char* field) {
     if (!std::isfinite(a) || std::abs(a) > kMaxInputAngleRad)
-      fail(std::string(field) + " = " + num(a) + " rad is not a plausible heading (finite, |heading| <= " +
-           num(kMaxInputAngleRad) + " rad)");
+      fail(std::string(field) + " = " + num(a) +
+           " rad is not a plausible heading (finite, |heading| <= " + num(kMaxInputAngleRad) + " rad)");
     a = wrapToTwoPi(a);
   };
   heading(bc.target_heading_rad, "target.heading");
@@ -157,8 +157,9 @@ void validateScenario(Scenario& s, const PlannerConfig& config) {
   const double site = env.site_elevation_m;
   if (const auto* table = dynamic_cast<const TabulatedWind*>(env.wind.get()))
     if (table->maxAltitude() < bc.target_altitude_m + site && !s.hold_wind_above_profile)
-      fail("wind: profile " + s.wind + " ends at " + num(table->maxAltitude()) + " m above sea level, below the target (" +
-           num(bc.target_altitude_m + site) + " m); allow holding its last value (hold_wind) or use a longer profile");
+      fail("wind: profile " + s.wind + " ends at " + num(table->maxAltitude()) +
+           " m above sea level, below the target (" + num(bc.target_altitude_m + site) +
+           " m); allow holding its last value (hold_wind) or use a longer profile");
   // The ceiling is above sea level; the planner's altitudes are above the site.
   const double ceiling = b.altitude_max_m - site;
   const std::string range = "[" + num(b.altitude_min_m) + ", " + num(ceiling) +

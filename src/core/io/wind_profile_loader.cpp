@@ -12,7 +12,7 @@ namespace ascent_planner {
 
 namespace {
 
-constexpr double kKnot = 0.514444;  // m/s
+constexpr double kKnot = 0.514444;   // m/s
 constexpr double kCelsius = 273.15;  // K
 
 [[noreturn]] void fail(const std::string& source, int line, const std::string& what) {
@@ -64,11 +64,12 @@ const AirColumns kCsvColumns{"pressure_pa", "temperature_k", "dew_point_k", "(0,
 void addAir(LoadedWindProfile& p, const std::string& source, double h, double pres, double T, double Td, int line,
             const AirColumns& c) {
   SoundingLevels& a = p.air;
-  if (!(pres > 0.0) || pres > 110000.0) fail(source, line, std::string(c.pressure) + " must lie in " + c.pressure_range);
+  if (!(pres > 0.0) || pres > 110000.0)
+    fail(source, line, std::string(c.pressure) + " must lie in " + c.pressure_range);
   if (T < 150.0 || T > 350.0) fail(source, line, std::string(c.temperature) + " must lie in " + c.temperature_range);
   if (!std::isnan(Td) && Td > T)
-    fail(source, line, std::string(c.dew_point) + " must not exceed " + c.temperature + " (" + str(Td) + " K > " +
-                           str(T) + " K)");
+    fail(source, line,
+         std::string(c.dew_point) + " must not exceed " + c.temperature + " (" + str(Td) + " K > " + str(T) + " K)");
   if (!std::isnan(Td) && !(virtualTemperature(T, pres, Td) >= T))
     fail(source, line, std::string(c.dew_point) + " gives a vapour pressure at or above " + c.pressure);
   if (!a.altitude_m.empty()) {
@@ -169,8 +170,7 @@ LoadedWindProfile parseSounding(const std::string& text, const std::string& sour
     }
     if (has_h && !first_height) first_height = hght;
     if (has_h && has_p && has_t)
-      addAir(p, source, hght, pres * 100.0, temp + kCelsius, has_td ? dwpt + kCelsius : NAN, ln,
-             kSoundingColumns);
+      addAir(p, source, hght, pres * 100.0, temp + kCelsius, has_td ? dwpt + kCelsius : NAN, ln, kSoundingColumns);
     if (!has_h || !has_d || !has_s) {
       ++p.skipped_rows;
       continue;
@@ -220,12 +220,13 @@ LoadedWindProfile parseCsvProfile(const std::string& text, const std::string& so
       fail(source, n, "expected " + std::to_string(header.size()) + " fields, found " + std::to_string(f.size()));
     double h, e, no, t = NAN, pr = NAN, td = NAN;
     const bool has_h = number(f[ch], h, source, n, "altitude_m");
-    const bool ok = has_h & number(f[ce], e, source, n, "wind_east_mps") & number(f[cn], no, source, n, "wind_north_mps");
+    const bool ok =
+        has_h & number(f[ce], e, source, n, "wind_east_mps") & number(f[cn], no, source, n, "wind_north_mps");
     if (thermo) {
-      const bool has_t = number(f[ct], t, source, n, "temperature_k"), has_p = number(f[cp], pr, source, n, "pressure_pa");
+      const bool has_t = number(f[ct], t, source, n, "temperature_k"),
+                 has_p = number(f[cp], pr, source, n, "pressure_pa");
       if (cd >= 0 && !number(f[cd], td, source, n, "dew_point_k")) td = NAN;
-      if (has_h && has_t && has_p)
-        addAir(p, source, h, pr, t, td, n, kCsvColumns);
+      if (has_h && has_t && has_p) addAir(p, source, h, pr, t, td, n, kCsvColumns);
     }
     if (!ok) {
       ++p.skipped_rows;
