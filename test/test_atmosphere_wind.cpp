@@ -215,6 +215,13 @@ TEST(TabulatedWind, ZeroScaleIsTheRawProfileAndAPositiveOneIsSmoothed) {
   }
   EXPECT_LT(std::abs(smooth.at(600.0).deast_dh), 0.5 * std::abs(raw.at(450.0).deast_dh));
   EXPECT_EQ(smooth.smoothingScale(), 1000.0);
+  EXPECT_TRUE(smooth.smoothed());
+  EXPECT_FALSE(raw.smoothed());
+  // Levels at least one scale apart have nothing shorter than the scale: planned through the levels.
+  const TabulatedWind coarse("c", {0, 10000, 26000}, {1, 1.5, 2}, {0, 0, 0}, 2000.0);
+  EXPECT_FALSE(coarse.smoothed());
+  EXPECT_EQ(coarse.at(0.0).east_mps, 1.0);
+  EXPECT_EQ(coarse.at(7000.0).east_mps, coarse.rawAt(7000.0).east_mps);
 }
 
 TEST(Angles, WrapIntoZeroToTwoPi) {
@@ -393,7 +400,7 @@ TEST(LaunchSite, JacobiansInASoundingAtmosphereAtASiteMatchFiniteDifferences) {
     State x;
     Control u;
     test::randomStateControl(rng, x, u);
-    x(kAltitude) = std::min(x(kAltitude), 22000.0);
+    if (x(kAltitude) > 22000.0) x(kAltitude) -= 3000.0;  // below the thrust table's top (26 km) above sea level
     StateMatrix A;
     ControlMatrix B;
     const State f = m.rates(x, u, A, B);

@@ -300,9 +300,9 @@ TEST(Planner, Table3TrendsHoldBetweenConvergedPlans) {
 TEST(Planner, TargetAboveCeilingIsRejected) {
   Scenario sc = scenarios().get("case2");
   sc.boundary.target_altitude_m = 25000.0;
-  EXPECT_THROW(validateScenario(sc, test::defaultConfig().wind), std::invalid_argument);
+  EXPECT_THROW(validateScenario(sc, test::defaultConfig()), std::invalid_argument);
   try {
-    validateScenario(sc, test::defaultConfig().wind);
+    validateScenario(sc, test::defaultConfig());
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("target.altitude_m"), std::string::npos);
   }

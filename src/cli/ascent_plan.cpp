@@ -233,9 +233,11 @@ int runWind(const CommonOptions& o, double step_m, std::optional<double> site) {
               << p.duplicate_rows << " duplicate heights dropped\n";
   }
   std::cerr << "site " << site_m << " m above sea level; altitudes above it; ";
-  if (table)
+  if (table && table->smoothed())
     std::cerr << "wind_*: smoothed over " << table->smoothingScale()
               << " m (wind.smoothing_scale_m), raw_*: the levels\n";
+  else if (table)
+    std::cerr << "levels at least " << table->smoothingScale() << " m apart: planned as given (raw_* = wind_*)\n";
   else
     std::cerr << "not tabulated (raw_* = wind_*)\n";
   std::printf(

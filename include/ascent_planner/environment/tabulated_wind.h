@@ -36,7 +36,9 @@ void validateWindProfile(const std::vector<double>& altitude_m, const std::vecto
 ///   levels), the end value held outside the table;
 /// - planned (at()): with smoothing_scale_m > 0, the least-squares cubic spline of the raw curve
 ///   with knots about smoothing_scale_m apart (SmoothingSpline: C2, features shorter than about two
-///   scales removed, slope faded to zero over one scale beyond the ends); with 0, the raw curve.
+///   scales removed, slope faded to zero over one scale beyond the ends); with 0, the raw curve. A
+///   profile whose levels are all at least one scale apart (a hand-made or climatological table) has
+///   nothing shorter than the scale to remove and is planned as given, through its levels.
 /// The wind-variation terms of Eq. 9 use the derivative of what at() returns.
 class TabulatedWind final : public WindModel {
  public:
@@ -50,6 +52,8 @@ class TabulatedWind final : public WindModel {
   double minAltitude() const { return east_.xMin(); }
   double maxAltitude() const { return east_.xMax(); }
   double smoothingScale() const { return smoothing_scale_m_; }
+  /// Whether at() is the smoothed profile (false: the raw one).
+  bool smoothed() const { return !smooth_east_.empty(); }
 
  private:
   std::string name_;

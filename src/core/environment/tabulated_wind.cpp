@@ -1,5 +1,6 @@
 #include "ascent_planner/environment/tabulated_wind.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -52,9 +53,11 @@ TabulatedWind::TabulatedWind(std::string name, std::vector<double> altitude_m, s
   validateWindProfile(altitude_m, east_mps, north_mps);
   if (!std::isfinite(smoothing_scale_m) || smoothing_scale_m < 0.0)
     throw std::invalid_argument("wind smoothing scale must be finite and >= 0 m");
+  double closest = altitude_m[1] - altitude_m[0];
+  for (std::size_t i = 2; i < altitude_m.size(); ++i) closest = std::min(closest, altitude_m[i] - altitude_m[i - 1]);
   east_ = MonotoneCubic(altitude_m, std::move(east_mps));
   north_ = MonotoneCubic(std::move(altitude_m), std::move(north_mps));
-  if (smoothing_scale_m > 0.0) {
+  if (smoothing_scale_m > 0.0 && closest < smoothing_scale_m) {
     smooth_east_ = SmoothingSpline(east_, smoothing_scale_m);
     smooth_north_ = SmoothingSpline(north_, smoothing_scale_m);
   }
