@@ -21,7 +21,7 @@ struct PolishResult {
 /// Each iteration takes the minimum-norm step dz with c_i + J_i dz = b_i for the equality rows and
 /// for every inequality row that is violated or that the step would push over a bound (b_i that
 /// bound: an active-set loop), with variables the step would push out of their box fixed at the
-/// box, solved sparsely through the normal equations (J J^T) y = r, dz = J^T y; then a
+/// box, solved sparsely through the quasi-definite system [I J^T; J -d I]; then a
 /// backtracking line search on the largest violation. Rows inside their bounds stay free to move
 /// inward. Stops when the largest violation (scaled units) is below `tolerance`.
 PolishResult polishFeasibility(NlpProblem& problem, const Eigen::VectorXd& z0, double tolerance,

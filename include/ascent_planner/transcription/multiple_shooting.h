@@ -89,6 +89,12 @@ class MultipleShooting final : public NlpProblem {
   ControlSchedule schedule(const Eigen::VectorXd& z) const;
   /// Every RK4 step as the NLP sees it (each segment from its own start state).
   Trajectory trajectory(const Eigen::VectorXd& z) const;
+  /// Constraint multipliers of another transcription of the same problem with the same nodes and
+  /// segments (e.g. on a coarser integration grid) carried over to this one: defects, terminal and
+  /// node rows one to one, every-step rows from the nearest step of the same segment and
+  /// constraint (scaled by the ratio of steps, so that the sum over a segment is kept). Variables
+  /// and their bound multipliers are laid out alike and need no mapping.
+  Eigen::VectorXd mapMultipliers(const MultipleShooting& from, const Eigen::VectorXd& multipliers) const;
 
  private:
   int controlCol(int node) const { return 3 * node; }

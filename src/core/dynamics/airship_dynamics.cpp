@@ -52,87 +52,127 @@ void validate(const ModelParameters& p) {
 
 struct AirshipDynamics::ThrustTables {
   ModelParameters parameters;
-  ThrustModel model;
+  std::shared_ptr<const ThrustModel> model;
   std::once_flag extended_once;
-  std::unique_ptr<ThrustModel> extended;
+  std::shared_ptr<const ThrustModel> extended;
   explicit ThrustTables(const ModelParameters& p)
-      : parameters(p), model(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table) {}
-  const ThrustModel& extendedModel() {
+      : parameters(p),
+        model(std::make_shared<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), p.thrust_table)) {}
+  /// The table over gamma +-3 deg and h -2 km beyond the model's grid, built once.
+  std::shared_ptr<const ThrustModel> extendedModel() {
     std::call_once(extended_once, [this] {
       ThrustTableParameters g = parameters.thrust_table;
       g.gamma_min_deg -= 3.0;
       g.gamma_max_deg += 3.0;
       g.altitude_min_m -= 2000.0;
       const ModelParameters& p = parameters;
-      extended = std::make_unique<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), g);
+      extended = std::make_shared<ThrustModel>(TrimSolver(p.airship, p.aerodynamics, p.atmosphere), g);
     });
-    return *extended;
+    return extended;
   }
 };
 
 namespace {
 
-/// A wind continued below the ground by its second-order Taylor expansion at h = 0 (the models
-/// hold their value there, a kink the optimizer would sit on).
+FlightEnvironment completed(FlightEnvironment e, const ModelParameters& p) {
+  if (!e.atmosphere) e.atmosphere = std::make_shared<StandardAtmosphere>(p.atmosphere);
+  if (!e.wind) e.wind = std::make_shared<CalmWind>();
+  checkSiteElevation(e.site_elevation_m);
+  return e;
+}
+
+std::shared_ptr<AirshipDynamics::ThrustTables> thrustTables(const ModelParameters& p) {
+  validate(p);
+  return std::make_shared<AirshipDynamics::ThrustTables>(p);
+}
+
+/// A wind (over altitude above sea level) continued below the ground by its second-order Taylor
+/// expansion there: the models hold their value below their data, a kink the optimizer would
+/// sit on when a plan flies along the ground.
 class GroundExtendedWind final : public WindModel {
  public:
-  explicit GroundExtendedWind(WindModelPtr base) : base_(std::move(base)), at0_(base_->at(0.0)) {
+  GroundExtendedWind(WindModelPtr base, double ground_m)
+      : base_(std::move(base)), ground_(ground_m), at0_(base_->at(ground_m)) {
     // The one-sided derivatives from above (a table evaluated exactly at its first level holds).
-    const WindSample above = base_->at(1e-6);
+    const WindSample above = base_->at(ground_m + 1e-6);
     at0_.deast_dh = above.deast_dh;
     at0_.dnorth_dh = above.dnorth_dh;
     at0_.d2east_dh2 = above.d2east_dh2;
     at0_.d2north_dh2 = above.d2north_dh2;
   }
   WindSample at(double h) const override {
-    if (h >= 0.0) return base_->at(h);
+    if (h >= ground_) return base_->at(h);
+    const double d = h - ground_;
     WindSample s = at0_;
-    s.east_mps += h * (at0_.deast_dh + 0.5 * h * at0_.d2east_dh2);
-    s.north_mps += h * (at0_.dnorth_dh + 0.5 * h * at0_.d2north_dh2);
-    s.deast_dh += h * at0_.d2east_dh2;
-    s.dnorth_dh += h * at0_.d2north_dh2;
+    s.east_mps += d * (at0_.deast_dh + 0.5 * d * at0_.d2east_dh2);
+    s.north_mps += d * (at0_.dnorth_dh + 0.5 * d * at0_.d2north_dh2);
+    s.deast_dh += d * at0_.d2east_dh2;
+    s.dnorth_dh += d * at0_.d2north_dh2;
     return s;
   }
   std::string name() const override { return base_->name(); }
 
  private:
   WindModelPtr base_;
+  double ground_;
   WindSample at0_;
 };
 
 }  // namespace
 
-AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
-    : AirshipDynamics(p, std::move(wind), nullptr, false) {}
+LocalThrust::LocalThrust(std::shared_ptr<const ThrustModel> table, AtmosphereModelPtr site_atmosphere)
+    : table_(std::move(table)), atmosphere_(std::move(site_atmosphere)) {}
 
-AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind, std::shared_ptr<ThrustTables> tables,
-                                 bool extended)
+ThrustSample LocalThrust::maxThrust(double h, double gamma) const {
+  const DensityAltitude d = atmosphere_->densityAltitude(h);
+  ThrustSample t = table_->maxThrust(d.altitude_m, gamma);
+  t.dthrust_dh *= d.daltitude_dh;
+  return t;
+}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, WindModelPtr wind)
+    : AirshipDynamics(p, FlightEnvironment{std::move(wind), nullptr, 0.0}, thrustTables(p), false) {}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, FlightEnvironment environment)
+    : AirshipDynamics(p, std::move(environment), thrustTables(p), false) {}
+
+AirshipDynamics::AirshipDynamics(const ModelParameters& p, FlightEnvironment environment,
+                                 std::shared_ptr<ThrustTables> tables, bool extended)
     : parameters_(p),
-      atmosphere_(p.atmosphere),
+      environment_(completed(std::move(environment), p)),
+      atmosphere_(std::make_shared<SiteReferredAtmosphere>(environment_.atmosphere, environment_.site_elevation_m)),
+      wind_(std::make_shared<SiteReferredWind>(environment_.wind, environment_.site_elevation_m)),
       aero_(p.aerodynamics, p.airship.volume_m3),
       mass_(p.airship),
       tables_(std::move(tables)),
-      wind_(wind ? std::move(wind) : std::make_shared<CalmWind>()) {
+      extended_(extended),
+      thrust_(extended ? tables_->extendedModel() : tables_->model, atmosphere_) {
   validate(p);
-  if (!tables_) tables_ = std::make_shared<ThrustTables>(p);
-  thrust_ = extended ? &tables_->extendedModel() : &tables_->model;
 }
 
 AirshipDynamics AirshipDynamics::withWind(WindModelPtr wind) const {
-  return AirshipDynamics(parameters_, std::move(wind), tables_, thrust_ != &tables_->model);
+  FlightEnvironment e = environment_;
+  e.wind = std::move(wind);
+  return AirshipDynamics(parameters_, std::move(e), tables_, extended_);
+}
+
+AirshipDynamics AirshipDynamics::withEnvironment(FlightEnvironment environment) const {
+  return AirshipDynamics(parameters_, std::move(environment), tables_, extended_);
 }
 
 AirshipDynamics AirshipDynamics::forOptimization() const {
-  return AirshipDynamics(parameters_, std::make_shared<GroundExtendedWind>(wind_), tables_, true);
+  FlightEnvironment e = environment_;
+  e.wind = std::make_shared<GroundExtendedWind>(environment_.wind, environment_.site_elevation_m);
+  return AirshipDynamics(parameters_, std::move(e), tables_, true);
 }
 
 State AirshipDynamics::rates(const State& x, const Control& u) const {
   const double h = x(kAltitude);
-  const AtmosphereSample atm = atmosphere_.at(h);
+  const AtmosphereSample atm = atmosphere_->at(h);
   const WindSample w = wind_->at(h);
   LocalEnvironment<double> env{
       atm.density_kgpm3, mass_.at(atm.density_kgpm3).total_mass_kg, w.north_mps, w.east_mps, w.dnorth_dh,
-      w.deast_dh,        thrust_->maxThrust(h, x(kGamma)).thrust_n};
+      w.deast_dh,        thrust_.maxThrust(h, x(kGamma)).thrust_n};
   return equationsOfMotion<double>(x, u, env, mass_.netWeight(), aero_.referenceArea(), parameters_.aerodynamics.lift,
                                    parameters_.aerodynamics.drag);
 }
@@ -144,9 +184,9 @@ State AirshipDynamics::rates(const State& x, const Control& u, StateMatrix& A, C
   for (int i = 0; i < kStateDim; ++i) xa(i) = AD(x(i), n, i);
   for (int i = 0; i < kControlDim; ++i) ua(i) = AD(u(i), n, kStateDim + i);
   const double h = x(kAltitude);
-  const AtmosphereSample atm = atmosphere_.at(h);
+  const AtmosphereSample atm = atmosphere_->at(h);
   const WindSample w = wind_->at(h);
-  const ThrustSample th = thrust_->maxThrust(h, x(kGamma));
+  const ThrustSample th = thrust_.maxThrust(h, x(kGamma));
   const Derivative& dh = xa(kAltitude).derivatives();
   const MassSample ms = mass_.at(atm.density_kgpm3);
   // Each sub-model contributes its value and its analytic slope (chain rule through h, gamma).
@@ -172,10 +212,10 @@ State AirshipDynamics::rates(const State& x, const Control& u, StateMatrix& A, C
 FlightQuantities AirshipDynamics::quantities(const State& x, const Control& u) const {
   FlightQuantities q;
   const double h = x(kAltitude), V = x(kSpeed), g = x(kGamma), psi = x(kHeading);
-  q.atmosphere = atmosphere_.at(h);
+  q.atmosphere = atmosphere_->at(h);
   q.wind = wind_->at(h);
   q.total_mass_kg = mass_.at(q.atmosphere.density_kgpm3).total_mass_kg;
-  q.max_thrust_n = thrust_->maxThrust(h, g).thrust_n;
+  q.max_thrust_n = thrust_.maxThrust(h, g).thrust_n;
   q.thrust_n = u(kThrottle) * q.max_thrust_n;
   const double qS = 0.5 * q.atmosphere.density_kgpm3 * V * V * aero_.referenceArea();
   q.lift_n = qS * aero_.lift(u(kAlpha)).value;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <vector>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/SparseCholesky>
 
@@ -11,28 +13,30 @@ namespace ascent_planner {
 
 namespace {
 
-/// Minimum-norm dz over the free columns with J_rows dz = rhs (regularized normal equations).
-/// Returns false when the factorization fails.
+/// Minimum-norm dz over the free columns with J_rows dz = rhs, from the quasi-definite augmented
+/// system [I A^T; A -d I] [dz; -y] = [0; rhs] (A = J_rows without the fixed columns, d a tiny
+/// ridge for nearly dependent rows). Unlike the normal equations A A^T, it stays sparse when a
+/// column (t_f) touches every row. Returns false when the factorization fails.
 bool leastNormStep(const SparseMatrixRM& J, const std::vector<int>& rows, const Eigen::VectorXd& rhs,
                    const std::vector<char>& fixed, Eigen::VectorXd& dz) {
   const int n = static_cast<int>(J.cols()), m = static_cast<int>(rows.size());
   std::vector<Eigen::Triplet<double>> t;
-  for (int k = 0; k < m; ++k)
+  t.reserve(n + m);
+  for (int j = 0; j < n; ++j) t.emplace_back(j, j, 1.0);
+  for (int k = 0; k < m; ++k) {
     for (SparseMatrixRM::InnerIterator it(J, rows[k]); it; ++it)
-      if (!fixed[it.col()]) t.emplace_back(k, static_cast<int>(it.col()), it.value());
-  Eigen::SparseMatrix<double> A(m, n);  // column-major for A A^T
-  A.setFromTriplets(t.begin(), t.end());
-  Eigen::SparseMatrix<double> N = A * A.transpose();
-  // Rows riding a bound at consecutive steps are nearly dependent: a tiny ridge keeps the
-  // factorization definite without changing a well-posed step.
-  double diag = 0.0;
-  for (int k = 0; k < m; ++k) diag = std::max(diag, N.coeff(k, k));
-  for (int k = 0; k < m; ++k) N.coeffRef(k, k) += 1e-12 * std::max(diag, 1.0);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+      if (!fixed[it.col()]) t.emplace_back(n + k, static_cast<int>(it.col()), it.value());  // lower triangle
+    t.emplace_back(n + k, n + k, -1e-12);
+  }
+  Eigen::SparseMatrix<double> K(n + m, n + m);
+  K.setFromTriplets(t.begin(), t.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(K);
   if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::VectorXd y = ldlt.solve(rhs);
-  if (ldlt.info() != Eigen::Success || !y.allFinite()) return false;
-  dz = A.transpose() * y;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n + m);
+  b.tail(m) = rhs;
+  const Eigen::VectorXd sol = ldlt.solve(b);
+  if (ldlt.info() != Eigen::Success || !sol.allFinite()) return false;
+  dz = sol.head(n);
   return true;
 }
 
@@ -87,6 +91,12 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
           changed = true;
         }
       if (!changed) break;
+    }
+    if (std::getenv("ASCENT_DEBUG_POLISH")) {
+      int worst = 0;
+      for (int i = 0; i < m; ++i) if (std::max(cl(i) - d.constraints(i), d.constraints(i) - cu(i)) > std::max(cl(worst) - d.constraints(worst), d.constraints(worst) - cu(worst))) worst = i;
+      int in_set = 0; for (int i = 0; i < m; ++i) in_set += !std::isnan(target(i));
+      std::fprintf(stderr, "polish it %d viol %.3e worst row %d solved %d set %d fixed %d |dz| %.3e\n", r.iterations, r.final_violation, worst, solved, in_set, (int)std::count(fixed.begin(), fixed.end(), 1), dz.norm());
     }
     if (!solved) break;
     bool improved = false;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -19,15 +18,133 @@ namespace ascent_planner {
 
 namespace {
 
-double secondsSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Scaled feasibility the refinement polishes to: 1e-9 is a micrometre of terminal position and
+/// 1e-10 rad of gamma in a defect, far inside the verifier's 0.1 m / 0.1 deg / 1e-6.
+constexpr double kPolishTolerance = 1e-9;
+/// A first-order residual (optimality_check.h) below this counts as a KKT point.
+constexpr double kKktTolerance = 1e-3;
+/// Steps per control interval of the coarse first solve, as a fraction of the requested ones.
+constexpr int kCoarseDivisor = 5;
+
+/// What one phase returns: its outcome, the point it reached and the transcription it solved.
+struct PhaseResult {
+  SolverResult solver;
+  std::unique_ptr<MultipleShooting> nlp;
+};
+
+/// The phases share the request, the deadline and the progress callback.
+struct PlanContext {
+  const AirshipDynamics& model;      ///< the model plans are verified on
+  const AirshipDynamics& optimizer;  ///< its smooth extension, which the NLP differentiates
+  const Scenario& scenario;
+  const PlanOptions& options;
+  Clock::time_point start;
+  PlanResult& result;
+  double remaining() const { return options.max_time_s - secondsSince(start); }
+};
+
+TranscriptionOptions transcriptionOptions(const PlanOptions& o, int steps_per_interval) {
+  TranscriptionOptions to;
+  to.nodes = o.nodes;
+  to.steps_per_interval = steps_per_interval;
+  to.path_rows = o.backend == SolverBackend::kIpopt ? PathRows::kEveryStep : PathRows::kIntervalEnvelope;
+  return to;
 }
 
-/// Scaled feasibility the polish aims for: 1e-9 is 1 micrometre of terminal position, 1e-10 rad of
-/// gamma in a defect, far inside the verifier's 0.1 m / 0.1 deg / 1e-6.
-constexpr double kPolishTolerance = 1e-9;
-/// A first-order residual below this counts as a KKT point.
-constexpr double kKktTolerance = 1e-3;
+void report(PlanContext& c, const std::string& name, const MultipleShooting& nlp, const SolverResult& sr) {
+  c.result.stages.push_back({name, toString(sr.status), sr.detail, nlp.nodes(), nlp.totalSteps(), sr.iterations,
+                             nlp.finalTime(sr.z), sr.max_violation, sr.solve_time_s});
+  c.result.iterations += sr.iterations;
+  c.result.evaluations += sr.evaluations;
+}
+
+/// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
+/// states), optionally with the multipliers of an earlier phase on another grid.
+PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& name, int steps_per_interval,
+                       const WarmStart& start, const PhaseResult* earlier) {
+  PhaseResult out;
+  out.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario,
+                                               transcriptionOptions(c.options, steps_per_interval));
+  const Eigen::VectorXd z0 = out.nlp->encode(start.controls, start.controls.endTime(), &start.states);
+  SolverOptions so;
+  so.max_time_s = std::max(0.05, c.remaining());
+  so.exact_hessian = c.options.exact_hessian;
+  so.on_iteration = c.options.on_iteration;
+  so.stage = name;
+  if (earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints()) {
+    so.warm_start = true;
+    so.warm_multipliers = out.nlp->mapMultipliers(*earlier->nlp, earlier->solver.constraint_multipliers);
+    so.warm_lower_multipliers = earlier->solver.lower_bound_multipliers;
+    so.warm_upper_multipliers = earlier->solver.upper_bound_multipliers;
+  }
+  out.solver = solver.solve(*out.nlp, z0, so);
+  report(c, name, *out.nlp, out.solver);
+  return out;
+}
+
+/// The solved plan's controls and t_f polished onto the constraints on `factor` times more RK4
+/// steps, on the model itself (not its extension). Returns the polished transcription and point,
+/// or nothing when the polish does not reach the tolerance.
+std::optional<std::pair<std::unique_ptr<MultipleShooting>, Eigen::VectorXd>> refinePhase(PlanContext& c,
+                                                                                      const PhaseResult& solved,
+                                                                                      int factor) {
+  const auto t0 = Clock::now();
+  auto fine = std::make_unique<MultipleShooting>(
+      c.model, c.scenario, transcriptionOptions(c.options, solved.nlp->stepsPerInterval() * factor));
+  const Trajectory seed = solved.nlp->trajectory(solved.solver.z);
+  const Eigen::VectorXd z0 = fine->encode(solved.nlp->schedule(solved.solver.z), solved.nlp->finalTime(solved.solver.z), &seed);
+  PolishResult pr;
+  std::string detail;
+  try {
+    pr = polishFeasibility(*fine, z0, kPolishTolerance);
+  } catch (const std::exception& e) {
+    detail = e.what();
+    pr.z = z0;
+    pr.final_violation = std::numeric_limits<double>::infinity();
+  }
+  std::ostringstream st;
+  st << "violation " << pr.initial_violation << " -> " << pr.final_violation << " in " << pr.iterations
+     << " Gauss-Newton steps" << (detail.empty() ? "" : "; " + detail);
+  c.result.stages.push_back({"refine", pr.converged ? "REFINED" : "REFINE_FAILED", st.str(), fine->nodes(),
+                             fine->totalSteps(), pr.iterations, fine->finalTime(pr.z), pr.final_violation,
+                             secondsSince(t0)});
+  if (!pr.converged) return std::nullopt;
+  return std::make_pair(std::move(fine), pr.z);
+}
+
+PlanStatus statusOf(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::kConverged:
+      return PlanStatus::kSuccess;
+    case SolverStatus::kTimeLimit:
+      return PlanStatus::kTimeout;
+    case SolverStatus::kCancelled:
+      return PlanStatus::kCancelled;
+    case SolverStatus::kInvalidProblem:
+      return PlanStatus::kInvalidRequest;
+    default:
+      return PlanStatus::kNotConverged;
+  }
+}
+
+/// Records the plan of transcription `nlp` at z, then verifies it on the model.
+void recordPlan(PlanContext& c, const MultipleShooting& nlp, const Eigen::VectorXd& z, double kkt_residual) {
+  PlanResult& r = c.result;
+  r.schedule = nlp.schedule(z);
+  r.final_time_s = nlp.finalTime(z);
+  r.energy = controlEnergy(r.schedule);
+  r.cost = cost(c.scenario, r.final_time_s, r.energy);
+  r.nodes = nlp.nodes();
+  r.steps = nlp.totalSteps();
+  r.kkt_residual = kkt_residual;
+  r.first_order_optimal = kkt_residual <= kKktTolerance;
+  r.verification = verifyPlan(c.model, c.scenario, r.schedule, r.steps, c.options.tolerances);
+  r.trajectory = r.verification.trajectory;
+}
 
 }  // namespace
 
@@ -61,94 +178,114 @@ void validate(const PlanOptions& o) {
 }
 
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   PlanResult res;
   res.scenario = scenario;
   res.backend = opt.backend;
+  auto finish = [&](PlanStatus status, const std::string& message) {
+    res.status = status;
+    res.success = status == PlanStatus::kSuccess;
+    res.message = message;
+    res.solve_time_s = secondsSince(t0);
+    return res;
+  };
   try {
     validate(opt);
   } catch (const std::exception& e) {
-    res.status = PlanStatus::kInvalidRequest;
     res.solver_status = SolverStatus::kInvalidProblem;
-    res.message = e.what();
-    return res;
+    return finish(PlanStatus::kInvalidRequest, e.what());
   }
-  WarmStart start;
-  if (opt.warm_start) {
-    start = *opt.warm_start;
-  } else {
-    const InitialGuess g = guidanceGuess(model, scenario);
-    start = {g.controls, g.flown};
+  try {
+    const AirshipDynamics optimizer = model.forOptimization();
+    PlanContext c{model, optimizer, scenario, opt, t0, res};
+    std::unique_ptr<NlpSolver> solver = makeSolver(opt.backend);
+    WarmStart start;
+    if (opt.warm_start) {
+      start = *opt.warm_start;
+    } else {
+      const InitialGuess g = guidanceGuess(optimizer, scenario);
+      start = {g.controls, g.flown};
+    }
+    const int spi = (opt.min_total_steps + opt.nodes - 2) / (opt.nodes - 1);
+    // A cold Ipopt start first converges on a grid a fifth as fine (each iteration a fifth of the
+    // cost), then the requested grid starts from that point and its multipliers.
+    std::optional<PhaseResult> coarse;
+    const int spi_coarse = std::max(2, spi / kCoarseDivisor);
+    if (opt.backend == SolverBackend::kIpopt && !opt.warm_start && spi_coarse < spi) {
+      coarse = solvePhase(c, *solver, "coarse", spi_coarse, start, nullptr);
+      const SolverStatus s = coarse->solver.status;
+      if (s == SolverStatus::kCancelled || s == SolverStatus::kTimeLimit) {
+        res.solver_status = s;
+        return finish(statusOf(s), std::string(toString(s)) + " in the coarse solve (" + coarse->solver.detail + ")");
+      }
+      if (coarse->solver.converged()) {
+        const MultipleShooting& nc = *coarse->nlp;
+        start = {nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z)};
+      } else {
+        coarse.reset();  // start the requested grid from the guess itself
+      }
+    }
+    PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr);
+    const SolverResult& sr = solved.solver;
+    res.solver_status = sr.status;
+    if (sr.status == SolverStatus::kCancelled) return finish(PlanStatus::kCancelled, "cancelled (" + sr.detail + ")");
+    const double kkt = checkOptimality(*solved.nlp, sr.z, &sr).stationarity;
+    // The plan: refined onto the finer grid when asked and when the polish reaches the
+    // tolerance, else the solved grid (first polished there, on the model itself).
+    bool recorded = false;
+    if (sr.converged() && opt.refine_steps_factor > 1) {
+      if (auto fine = refinePhase(c, solved, opt.refine_steps_factor)) {
+        recordPlan(c, *fine->first, fine->second, kkt);
+        recorded = true;
+      }
+    }
+    if (!recorded) {
+      MultipleShooting same(model, scenario, transcriptionOptions(opt, spi));
+      const Trajectory seed = solved.nlp->trajectory(sr.z);
+      Eigen::VectorXd z = same.encode(solved.nlp->schedule(sr.z), solved.nlp->finalTime(sr.z), &seed);
+      try {
+        const PolishResult pr = polishFeasibility(same, z, kPolishTolerance);
+        if (pr.final_violation < pr.initial_violation) z = pr.z;
+      } catch (const std::exception&) {
+        // keep the solver's point; the verifier says what is wrong with it
+      }
+      recordPlan(c, same, z, kkt);
+    }
+    std::ostringstream msg;
+    msg << toString(sr.status) << " (" << sr.detail << "); " << res.verification.summary() << "; first-order residual "
+        << kkt;
+    PlanStatus status = statusOf(sr.status);
+    if (status == PlanStatus::kSuccess && !res.verification.ok()) status = PlanStatus::kVerificationFailed;
+    return finish(status, msg.str());
+  } catch (const std::exception& e) {
+    res.solver_status = SolverStatus::kEvaluationError;
+    return finish(PlanStatus::kNotConverged, std::string("planning failed: ") + e.what());
   }
-  const int spi = (opt.min_total_steps + opt.nodes - 2) / (opt.nodes - 1);
-  TranscriptionOptions to;
-  to.nodes = opt.nodes;
-  to.steps_per_interval = spi;
-  to.path_rows = opt.backend == SolverBackend::kIpopt ? PathRows::kEveryStep : PathRows::kIntervalEnvelope;
-  if (const char* e = std::getenv("ASCENT_SEGMENT_STEPS")) to.steps_per_segment = std::atoi(e);
-  MultipleShooting nlp(model, scenario, to);
-  const Eigen::VectorXd z0 = nlp.encode(start.controls, start.controls.endTime(), &start.states);
-  std::unique_ptr<NlpSolver> solver = makeSolver(opt.backend);
-  SolverOptions so;
-  so.max_time_s = opt.max_time_s;
-  so.exact_hessian = opt.exact_hessian;
-  so.on_iteration = opt.on_iteration;
-  so.stage = "solve";
-  so.warm_start = opt.warm_start.has_value() && std::getenv("ASCENT_WARM") != nullptr;
-  const SolverResult sr = solver->solve(nlp, z0, so);
-  res.stages.push_back({"solve", toString(sr.status), sr.detail, nlp.nodes(), nlp.totalSteps(), sr.iterations,
-                        nlp.finalTime(sr.z), sr.max_violation, sr.solve_time_s});
-  res.iterations = sr.iterations;
-  res.evaluations = sr.evaluations;
-  res.solver_status = sr.status;
-  Eigen::VectorXd z = sr.z;
-  const PolishResult pr = polishFeasibility(nlp, z, kPolishTolerance);
-  if (pr.final_violation < pr.initial_violation) z = pr.z;
-  res.schedule = nlp.schedule(z);
-  res.final_time_s = nlp.finalTime(z);
-  res.energy = controlEnergy(res.schedule);
-  res.cost = cost(scenario, res.final_time_s, res.energy);
-  res.nodes = nlp.nodes();
-  res.steps = nlp.totalSteps();
-  res.kkt_residual = checkOptimality(nlp, z, &sr).stationarity;
-  res.first_order_optimal = res.kkt_residual <= kKktTolerance;
-  res.verification = verifyPlan(model, scenario, res.schedule, res.steps, opt.tolerances);
-  res.trajectory = res.verification.trajectory;
-  res.success = sr.converged() && res.verification.ok();
-  res.status = res.success ? PlanStatus::kSuccess
-                           : sr.converged() ? PlanStatus::kVerificationFailed : PlanStatus::kNotConverged;
-  std::ostringstream msg;
-  msg << toString(sr.status) << " (" << sr.detail << "); " << res.verification.summary();
-  res.message = msg.str();
-  res.solve_time_s = secondsSince(t0);
-  return res;
 }
 
 std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from) {
   const Trajectory& tr = previous.trajectory;
   if (tr.size() < 2 || previous.schedule.times().size() < 2) return std::nullopt;
-  // The step nearest to `from` in position and altitude.
+  // The step nearest to `from`, by horizontal distance plus ten times the altitude difference.
   std::size_t best = 0;
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < tr.size(); ++k) {
     const State& x = tr.states[k];
-    const double d = std::hypot(x(kNorth) - from(kNorth), x(kEast) - from(kEast)) + 10.0 * std::abs(x(kAltitude) - from(kAltitude));
+    const double d = std::hypot(x(kNorth) - from(kNorth), x(kEast) - from(kEast)) +
+                     10.0 * std::abs(x(kAltitude) - from(kAltitude));
     if (d < best_d) best_d = d, best = k;
   }
-  if (best + 1 >= tr.size()) best = tr.size() - 2;
+  best = std::min(best, tr.size() - 2);
   const double ts = tr.time_s[best];
-  WarmStart w;
-  std::vector<double> t;
-  std::vector<Control> u;
-  t.push_back(0.0);
-  u.push_back(previous.schedule.at(ts));
+  std::vector<double> t{0.0};
+  std::vector<Control> u{previous.schedule.at(ts)};
   for (std::size_t k = 0; k < previous.schedule.times().size(); ++k)
     if (previous.schedule.times()[k] > ts + 1e-9) {
       t.push_back(previous.schedule.times()[k] - ts);
       u.push_back(previous.schedule.controls()[k]);
     }
   if (t.size() < 2) return std::nullopt;
-  w.controls = ControlSchedule(t, u);
+  WarmStart w{ControlSchedule(t, u), {}};
   for (std::size_t k = best; k < tr.size(); ++k) {
     w.states.time_s.push_back(tr.time_s[k] - ts);
     w.states.states.push_back(k == best ? from : tr.states[k]);

@@ -10,7 +10,7 @@ PathConstraintSet::PathConstraintSet(const Scenario& s, const AirshipDynamics& m
   constexpr double inf = std::numeric_limits<double>::infinity();
   // The ceiling is a pressure altitude above sea level; planner altitudes are above the site.
   constraints_ = {
-      {PathQuantity::kAltitude, b.altitude_min_m, b.altitude_max_m - s.site_elevation_m, 1000.0, 1.0, "altitude_min",
+      {PathQuantity::kAltitude, b.altitude_min_m, b.altitude_max_m - model.siteElevation(), 1000.0, 1.0, "altitude_min",
        "altitude_max", kAltitude},
       {PathQuantity::kSpeed, b.speed_min_mps, b.speed_max_mps, 10.0, 1.0, "speed_min", "speed_max", kSpeed},
       {PathQuantity::kClimbRate, -b.climb_rate_max_mps, b.climb_rate_max_mps, 1.0, 1.0, "climb_rate", "climb_rate", -1},

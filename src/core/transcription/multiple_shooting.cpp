@@ -532,6 +532,29 @@ Eigen::VectorXd MultipleShooting::encode(const ControlSchedule& controls, double
   return z;
 }
 
+Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, const Eigen::VectorXd& l) const {
+  if (from.segments_ != segments_ || from.nodes_ != nodes_ || from.opt_.path_rows != opt_.path_rows ||
+      from.row_constraints_.size() != row_constraints_.size() || l.size() != from.m_)
+    throw std::invalid_argument("mapMultipliers: the transcriptions differ in layout");
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(m_);
+  out.head(row_path_) = l.head(from.row_path_);  // defects and terminal rows
+  out.tail(m_ - row_node_path_) = l.tail(from.m_ - from.row_node_path_);
+  if (opt_.path_rows != PathRows::kEveryStep) {
+    out.segment(row_path_, row_node_path_ - row_path_) = l.segment(from.row_path_, from.row_node_path_ - from.row_path_);
+    return out;
+  }
+  const int nc = static_cast<int>(row_constraints_.size()), S = seg_steps_, Sf = from.seg_steps_;
+  if (Sf < 2) return out;  // the other has no intermediate rows
+  for (int s = 0; s < segments_; ++s)
+    for (int j = 1; j < S; ++j) {
+      const int jf = std::clamp(static_cast<int>(std::lround(double(j) * Sf / S)), 1, Sf - 1);
+      for (int c = 0; c < nc; ++c)
+        out(row_path_ + (s * (S - 1) + (j - 1)) * nc + c) =
+            l(from.row_path_ + (s * (Sf - 1) + (jf - 1)) * nc + c) * double(Sf) / S;
+    }
+  return out;
+}
+
 Trajectory MultipleShooting::trajectory(const Eigen::VectorXd& z) const {
   const std::vector<Control> u = nodeControls(z);
   const double dt = finalTime(z) / totalSteps();
