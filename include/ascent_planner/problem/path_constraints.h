@@ -34,6 +34,10 @@ struct PathConstraint {
   /// The state component g is (g = x(state_index)), or -1 when g is a nonlinear function of x and u.
   int state_index = -1;
   bool control_dependent = false;  ///< g depends on u (the power bound, through Tr)
+  /// How far inside [lower, upper] the optimizer keeps g (SI units): a plan solved on the
+  /// optimization's RK4 grid and returned on a finer one moves by the difference of the two
+  /// integrations, and the margin keeps the finer trajectory inside the bound (docs/RESULTS.md).
+  double margin = 0.0;
 };
 
 /// lower <= u(index) <= upper; controls are linear between nodes, so bounds at the nodes hold

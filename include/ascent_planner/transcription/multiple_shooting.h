@@ -37,6 +37,9 @@ struct TranscriptionOptions {
   int steps_per_segment = 0;
   PathRows path_rows = PathRows::kEveryStep;
   double envelope_sharpness = 200.0;  ///< KS sharpness in scaled units (kIntervalEnvelope only)
+  /// Keep each path constraint PathConstraint::margin inside its bounds (the optimization's
+  /// grids); false: the bounds themselves (the grid a plan is returned on).
+  bool margins = true;
 };
 
 /// Decision vector z, three blocks:
@@ -95,6 +98,9 @@ class MultipleShooting final : public NlpProblem {
   /// constraint (scaled by the ratio of steps, so that the sum over a segment is kept). Variables
   /// and their bound multipliers are laid out alike and need no mapping.
   Eigen::VectorXd mapMultipliers(const MultipleShooting& from, const Eigen::VectorXd& multipliers) const;
+  /// A group per row for the feasibility polish: the rows of one path constraint at the steps of
+  /// one segment share a group (they are nearly dependent); -1 for every other row.
+  std::vector<int> rowGroups() const;
 
  private:
   int controlCol(int node) const { return 3 * node; }

@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/SparseCholesky>
 
@@ -42,37 +41,55 @@ bool leastNormStep(const SparseMatrixRM& J, const std::vector<int>& rows, const 
 
 }  // namespace
 
-PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double tol, int max_it) {
+PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double tol, PolishRows which,
+                               const std::vector<int>* groups, int max_it) {
   PolishResult r;
   const Eigen::VectorXd zl = p.variableLower(), zu = p.variableUpper();
   const Eigen::VectorXd cl = p.constraintLower(), cu = p.constraintUpper();
   const int n = p.numVariables(), m = p.numConstraints();
+  const bool all = which == PolishRows::kAll;
+  // The largest violation of the rows being restored.
+  const auto violation = [&](const NlpData& d) {
+    double v = 0.0;
+    for (int i = 0; i < m; ++i)
+      if (all || cl(i) == cu(i)) v = std::max({v, cl(i) - d.constraints(i), d.constraints(i) - cu(i)});
+    return v;
+  };
   r.z = z0.cwiseMax(zl).cwiseMin(zu);
   NlpData d = p.createData(), trial = p.createData();
   p.evaluate(r.z, true, d);
-  r.initial_violation = r.final_violation = maxViolation(p, d);
+  r.initial_violation = r.final_violation = violation(d);
   for (r.iterations = 0; r.iterations < max_it && r.final_violation > tol; ++r.iterations) {
     const SparseMatrixRM J = jacobianMatrix(p, d);
-    // Target of each row in the set: its bound (equalities, violated rows, rows the step crosses).
-    Eigen::VectorXd target = Eigen::VectorXd::Constant(m, std::numeric_limits<double>::quiet_NaN());
+    std::vector<int> rows;
+    Eigen::VectorXd target(m);
+    std::map<int, int> worst_of_group;  // group -> its most violated row
     for (int i = 0; i < m; ++i) {
-      if (cl(i) == cu(i) || d.constraints(i) < cl(i))
-        target(i) = cl(i);
-      else if (d.constraints(i) > cu(i))
-        target(i) = cu(i);
+      if (cl(i) == cu(i)) {
+        target(i) = cl(i), rows.push_back(i);
+        continue;
+      }
+      const double v = std::max(cl(i) - d.constraints(i), d.constraints(i) - cu(i));
+      if (!all || v <= 0.0) continue;
+      target(i) = d.constraints(i) < cl(i) ? cl(i) : cu(i);
+      const int g = groups && (*groups)[i] >= 0 ? (*groups)[i] : -1 - i;
+      const auto it = worst_of_group.find(g);
+      if (it == worst_of_group.end()) {
+        worst_of_group[g] = i;
+      } else {
+        const int j = it->second;
+        if (v > std::max(cl(j) - d.constraints(j), d.constraints(j) - cu(j))) it->second = i;
+      }
     }
+    for (const auto& kv : worst_of_group) rows.push_back(kv.second);
+    if (rows.empty()) break;
     std::vector<char> fixed(n, 0);
     Eigen::VectorXd dz = Eigen::VectorXd::Zero(n), fixed_step = Eigen::VectorXd::Zero(n);
     bool solved = false;
     for (int inner = 0; inner < 20; ++inner) {
-      std::vector<int> rows;
-      for (int i = 0; i < m; ++i)
-        if (!std::isnan(target(i))) rows.push_back(i);
-      if (rows.empty()) break;
-      Eigen::VectorXd rhs(rows.size());
       const Eigen::VectorXd moved = J * fixed_step;  // what the fixed variables already do
-      for (std::size_t k = 0; k < rows.size(); ++k)
-        rhs(k) = target(rows[k]) - d.constraints(rows[k]) - moved(rows[k]);
+      Eigen::VectorXd rhs(rows.size());
+      for (std::size_t k = 0; k < rows.size(); ++k) rhs(k) = target(rows[k]) - d.constraints(rows[k]) - moved(rows[k]);
       Eigen::VectorXd free_step;
       if (!leastNormStep(J, rows, rhs, fixed, free_step)) break;
       dz = fixed_step + free_step;
@@ -84,19 +101,7 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
           fixed_step(j) = (r.z(j) + dz(j) < zl(j) ? zl(j) : zu(j)) - r.z(j);
           changed = true;
         }
-      const Eigen::VectorXd predicted = d.constraints + J * dz;
-      for (int i = 0; i < m; ++i)
-        if (std::isnan(target(i)) && (predicted(i) > cu(i) || predicted(i) < cl(i))) {
-          target(i) = predicted(i) > cu(i) ? cu(i) : cl(i);
-          changed = true;
-        }
       if (!changed) break;
-    }
-    if (std::getenv("ASCENT_DEBUG_POLISH")) {
-      int worst = 0;
-      for (int i = 0; i < m; ++i) if (std::max(cl(i) - d.constraints(i), d.constraints(i) - cu(i)) > std::max(cl(worst) - d.constraints(worst), d.constraints(worst) - cu(worst))) worst = i;
-      int in_set = 0; for (int i = 0; i < m; ++i) in_set += !std::isnan(target(i));
-      std::fprintf(stderr, "polish it %d viol %.3e worst row %d solved %d set %d fixed %d |dz| %.3e\n", r.iterations, r.final_violation, worst, solved, in_set, (int)std::count(fixed.begin(), fixed.end(), 1), dz.norm());
     }
     if (!solved) break;
     bool improved = false;
@@ -107,7 +112,7 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
       } catch (const std::exception&) {
         continue;
       }
-      const double v = maxViolation(p, trial);
+      const double v = violation(trial);
       if (v < r.final_violation) {
         r.z = zt;
         std::swap(d, trial);

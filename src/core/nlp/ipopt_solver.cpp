@@ -287,6 +287,10 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   app->Options()->SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // MUMPS' workspace: Ipopt's default of 1000 % more than MUMPS estimates is zeroed on every
+  // factorization (measured: a tenth of the solve); MUMPS' own default suffices, and Ipopt
+  // enlarges it when a factorization needs more.
+  app->Options()->SetIntegerValue("mumps_mem_percent", 20);
   app->Options()->SetStringValue("hessian_approximation", exact ? "exact" : "limited-memory");
   if (options.warm_start) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");

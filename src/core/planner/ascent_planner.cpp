@@ -69,7 +69,14 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   PhaseResult out;
   out.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario,
                                                transcriptionOptions(c.options, steps_per_interval));
-  const Eigen::VectorXd z0 = out.nlp->encode(start.controls, start.controls.endTime(), &start.states);
+  Eigen::VectorXd z0 = out.nlp->encode(start.controls, start.controls.endTime(), &start.states);
+  if (earlier) {  // start the finer grid on its own defects
+    try {
+      const PolishResult pr = polishFeasibility(*out.nlp, z0, kPolishTolerance, PolishRows::kEqualities, nullptr, 3);
+      if (pr.final_violation < pr.initial_violation) z0 = pr.z;
+    } catch (const std::exception&) {
+    }
+  }
   SolverOptions so;
   so.max_time_s = std::max(0.05, c.remaining());
   so.exact_hessian = c.options.exact_hessian;
@@ -86,34 +93,57 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   return out;
 }
 
-/// The solved plan's controls and t_f polished onto the constraints on `factor` times more RK4
-/// steps, on the model itself (not its extension). Returns the polished transcription and point,
-/// or nothing when the polish does not reach the tolerance.
-std::optional<std::pair<std::unique_ptr<MultipleShooting>, Eigen::VectorXd>> refinePhase(PlanContext& c,
-                                                                                      const PhaseResult& solved,
-                                                                                      int factor) {
-  const auto t0 = Clock::now();
-  auto fine = std::make_unique<MultipleShooting>(
-      c.model, c.scenario, transcriptionOptions(c.options, solved.nlp->stepsPerInterval() * factor));
-  const Trajectory seed = solved.nlp->trajectory(solved.solver.z);
-  const Eigen::VectorXd z0 = fine->encode(solved.nlp->schedule(solved.solver.z), solved.nlp->finalTime(solved.solver.z), &seed);
-  PolishResult pr;
+/// A plan polished onto a grid of the model itself (not its extension), with the real bounds.
+struct Polished {
+  std::unique_ptr<MultipleShooting> nlp;
+  Eigen::VectorXd z;
+  PolishResult polish;
   std::string detail;
+};
+
+/// The solved plan's controls and t_f polished onto the constraints on a grid of
+/// `steps_per_interval` RK4 steps: first the defects and terminal rows (least-norm Gauss-Newton:
+/// the margins kept by the optimization absorb the move), then, if some path row is still
+/// violated, the violated rows too.
+Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_interval) {
+  Polished out;
+  TranscriptionOptions to = transcriptionOptions(c.options, steps_per_interval);
+  to.margins = false;
+  out.nlp = std::make_unique<MultipleShooting>(c.model, c.scenario, to);
+  const Trajectory seed = solved.nlp->trajectory(solved.solver.z);
+  out.z = out.nlp->encode(solved.nlp->schedule(solved.solver.z), solved.nlp->finalTime(solved.solver.z), &seed);
   try {
-    pr = polishFeasibility(*fine, z0, kPolishTolerance);
+    out.polish = polishFeasibility(*out.nlp, out.z, kPolishTolerance, PolishRows::kEqualities);
+    out.z = out.polish.z;
+    NlpData d = out.nlp->createData();
+    out.nlp->evaluate(out.z, false, d);
+    if (out.polish.converged && maxViolation(*out.nlp, d) > kPolishTolerance) {
+      const std::vector<int> groups = out.nlp->rowGroups();
+      const PolishResult all = polishFeasibility(*out.nlp, out.z, kPolishTolerance, PolishRows::kAll, &groups);
+      out.polish.iterations += all.iterations;
+      out.polish.final_violation = all.final_violation;
+      out.polish.converged = all.converged;
+      out.z = all.z;
+    }
   } catch (const std::exception& e) {
-    detail = e.what();
-    pr.z = z0;
-    pr.final_violation = std::numeric_limits<double>::infinity();
+    out.detail = e.what();
+    out.polish.converged = false;
   }
+  return out;
+}
+
+/// The refinement phase: polishOnGrid on `factor` times the solve's steps, reported as a stage.
+std::optional<Polished> refinePhase(PlanContext& c, const PhaseResult& solved, int factor) {
+  const auto t0 = Clock::now();
+  Polished p = polishOnGrid(c, solved, solved.nlp->stepsPerInterval() * factor);
   std::ostringstream st;
-  st << "violation " << pr.initial_violation << " -> " << pr.final_violation << " in " << pr.iterations
-     << " Gauss-Newton steps" << (detail.empty() ? "" : "; " + detail);
-  c.result.stages.push_back({"refine", pr.converged ? "REFINED" : "REFINE_FAILED", st.str(), fine->nodes(),
-                             fine->totalSteps(), pr.iterations, fine->finalTime(pr.z), pr.final_violation,
-                             secondsSince(t0)});
-  if (!pr.converged) return std::nullopt;
-  return std::make_pair(std::move(fine), pr.z);
+  st << "violation " << p.polish.initial_violation << " -> " << p.polish.final_violation << " in "
+     << p.polish.iterations << " Gauss-Newton steps" << (p.detail.empty() ? "" : "; " + p.detail);
+  c.result.stages.push_back({"refine", p.polish.converged ? "REFINED" : "REFINE_FAILED", st.str(), p.nlp->nodes(),
+                             p.nlp->totalSteps(), p.polish.iterations, p.nlp->finalTime(p.z),
+                             p.polish.final_violation, secondsSince(t0)});
+  if (!p.polish.converged) return std::nullopt;
+  return p;
 }
 
 PlanStatus statusOf(SolverStatus s) {
@@ -235,21 +265,13 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     bool recorded = false;
     if (sr.converged() && opt.refine_steps_factor > 1) {
       if (auto fine = refinePhase(c, solved, opt.refine_steps_factor)) {
-        recordPlan(c, *fine->first, fine->second, kkt);
+        recordPlan(c, *fine->nlp, fine->z, kkt);
         recorded = true;
       }
     }
-    if (!recorded) {
-      MultipleShooting same(model, scenario, transcriptionOptions(opt, spi));
-      const Trajectory seed = solved.nlp->trajectory(sr.z);
-      Eigen::VectorXd z = same.encode(solved.nlp->schedule(sr.z), solved.nlp->finalTime(sr.z), &seed);
-      try {
-        const PolishResult pr = polishFeasibility(same, z, kPolishTolerance);
-        if (pr.final_violation < pr.initial_violation) z = pr.z;
-      } catch (const std::exception&) {
-        // keep the solver's point; the verifier says what is wrong with it
-      }
-      recordPlan(c, same, z, kkt);
+    if (!recorded) {  // the solve's own grid, on the model itself
+      Polished same = polishOnGrid(c, solved, spi);
+      recordPlan(c, *same.nlp, same.z, kkt);
     }
     std::ostringstream msg;
     msg << toString(sr.status) << " (" << sr.detail << "); " << res.verification.summary() << "; first-order residual "

@@ -69,11 +69,13 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
   lo << 0.5, -deg2rad(80.0), -20 * kPi, b.north_min_m - 1e4, b.east_min_m - 1e4, b.altitude_min_m - 1000.0;
   hi << 2.0 * b.speed_max_mps, deg2rad(80.0), 20 * kPi, b.north_max_m + 1e4, b.east_max_m + 1e4,
       b.altitude_max_m + 1000.0;
+  const auto lowerOf = [&](const PathConstraint& c) { return c.lower + (opt_.margins ? c.margin : 0.0); };
+  const auto upperOf = [&](const PathConstraint& c) { return c.upper - (opt_.margins ? c.margin : 0.0); };
   if (every_step)
     for (const PathConstraint& c : pcs)
       if (c.state_index >= 0) {
-        lo(c.state_index) = std::max(lo(c.state_index), c.lower);
-        hi(c.state_index) = std::min(hi(c.state_index), c.upper);
+        lo(c.state_index) = std::max(lo(c.state_index), lowerOf(c));
+        hi(c.state_index) = std::min(hi(c.state_index), upperOf(c));
       }
   for (int k = 1; k <= segments_; ++k) {
     z_lo_.segment<kStateDim>(stateCol(k)) = lo.cwiseQuotient(scales_.state);
@@ -104,13 +106,13 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
     for (int s = 0; s < segments_; ++s)
       for (int j = 1; j < seg_steps_; ++j)
         for (int c : row_constraints_) {
-          c_lo_(r) = pcs[c].lower / pcs[c].scale;
-          c_hi_(r++) = pcs[c].upper / pcs[c].scale;
+          c_lo_(r) = lowerOf(pcs[c]) / pcs[c].scale;
+          c_hi_(r++) = upperOf(pcs[c]) / pcs[c].scale;
         }
     for (int k = 1; k <= segments_; ++k)
       for (int c : node_constraints_) {
-        c_lo_(r) = pcs[c].lower / pcs[c].scale;
-        c_hi_(r++) = pcs[c].upper / pcs[c].scale;
+        c_lo_(r) = lowerOf(pcs[c]) / pcs[c].scale;
+        c_hi_(r++) = upperOf(pcs[c]) / pcs[c].scale;
       }
   } else {
     c_lo_.tail(intermediate).setConstant(-kInf);
@@ -341,7 +343,8 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
     for (int s = 0; s < segments_; ++s)
       for (const EnvelopeRow& er : envelope_rows_) {
         const PathConstraint& c = pcs[er.constraint];
-        const double bound = er.side > 0 ? c.upper : c.lower;
+        const double back = opt_.margins ? c.margin : 0.0;
+        const double bound = er.side > 0 ? c.upper - back : c.lower + back;
         double top = -kInf;
         for (int j = 1; j <= S; ++j) {
           v[j - 1] = er.side * (constraints_.evaluate(c, rollouts_[s].x[j], rollouts_[s].u[j], false).value - bound) /
@@ -553,6 +556,16 @@ Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, c
             l(from.row_path_ + (s * (Sf - 1) + (jf - 1)) * nc + c) * double(Sf) / S;
     }
   return out;
+}
+
+std::vector<int> MultipleShooting::rowGroups() const {
+  std::vector<int> g(m_, -1);
+  if (opt_.path_rows != PathRows::kEveryStep) return g;
+  const int nc = static_cast<int>(row_constraints_.size()), S = seg_steps_;
+  for (int s = 0; s < segments_; ++s)
+    for (int j = 1; j < S; ++j)
+      for (int c = 0; c < nc; ++c) g[row_path_ + (s * (S - 1) + (j - 1)) * nc + c] = s * nc + c;
+  return g;
 }
 
 Trajectory MultipleShooting::trajectory(const Eigen::VectorXd& z) const {
