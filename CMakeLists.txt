@@ -56,6 +56,7 @@ add_library(ascent_planner_core
   src/core/planner/trajectory_verifier.cpp
   src/core/planner/ascent_planner.cpp
   src/core/io/config_loader.cpp
+  src/core/io/planner_defaults.cpp
   src/core/io/scenario_loader.cpp
   src/core/io/trajectory_csv.cpp
   src/core/io/wind_profile_loader.cpp)
@@ -95,6 +96,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_dynamics.cpp
     test/test_config.cpp
     test/test_wind_profiles.cpp
+    test/test_planner_defaults.cpp
     test/test_main.cpp)
   target_link_libraries(test_model ascent_planner_core)
   target_compile_definitions(test_model PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

@@ -77,6 +77,26 @@ class CommandLine(unittest.TestCase):
             self.assertNotEqual(r.returncode, 0)
             self.assertIn(":3:", r.stderr)  # names the line
 
+    def test_solve_defaults_come_from_planner_yaml(self):
+        with tempfile.TemporaryDirectory() as d:
+            for name in ("via200.yaml", "scenarios.yaml"):
+                os.symlink(os.path.join(ROOT, "config", name), os.path.join(d, name))
+            with open(os.path.join(ROOT, "config", "planner.yaml")) as f:
+                text = f.read()
+            env = dict(os.environ, ASCENT_PLANNER_CONFIG_DIR=d)
+            with open(os.path.join(d, "planner.yaml"), "w") as f:
+                f.write(text.replace("nodes: 41", "nodes: 17").replace("max_solve_time: 180", "max_solve_time: 42"))
+            r = subprocess.run([TOOL, "solve", "--help"], capture_output=True, text=True, env=env)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertRegex(r.stdout, r"--nodes INT=17 ")
+            self.assertRegex(r.stdout, r"--max-time-s FLOAT=42 ")
+            self.assertRegex(r.stdout, r"--steps INT=1000 ")
+            with open(os.path.join(d, "planner.yaml"), "w") as f:
+                f.write(text.replace("refine: 8", "refine: eight"))
+            r = subprocess.run([TOOL, "solve", "--scenario", "case1"], capture_output=True, text=True, env=env)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("planner.yaml: refine: must be a number", r.stderr)
+
 
 class PlotAscent(unittest.TestCase):
     @classmethod

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -12,9 +13,10 @@
 
 #include "ascent_planner/dynamics/control_schedule.h"
 #include "ascent_planner/dynamics/simulation.h"
-#include "ascent_planner/io/wind_profile_loader.h"
+#include "ascent_planner/io/planner_defaults.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
+#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/planner/ascent_planner.h"
 #include "ascent_planner/vehicle/trim_solver.h"
 #include "cli_common.h"
@@ -111,15 +113,29 @@ int runSimulate(const CommonOptions& o, const std::string& controls, const std::
   return 0;
 }
 
+/// The defaults of --nodes, --steps, --refine and --max-time-s: config/planner.yaml, shared with the
+/// node and the launch file. A broken file ends the program with its message.
+const PlanOptions& plannerDefaults() {
+  static const PlanOptions d = [] {
+    try {
+      return loadPlannerDefaults(cli::defaultConfigDir() + "/planner.yaml");
+    } catch (const InputError& e) {
+      std::cerr << "error: " << e.what() << std::endl;
+      std::exit(2);
+    }
+  }();
+  return d;
+}
+
 struct SolveOptions {
   std::string scenarios;
   std::string scenario;
   std::string csv;
-  int nodes = 41;
-  int steps = 1000;
-  int refine = PlanOptions().refine_steps_factor;
+  int nodes = plannerDefaults().nodes;
+  int steps = plannerDefaults().min_total_steps;
+  int refine = plannerDefaults().refine_steps_factor;
   double sharpness = PlanOptions().aggregation_sharpness;
-  double max_time_s = PlanOptions().max_time_s;
+  double max_time_s = plannerDefaults().max_time_s;
   bool quiet = false;
   bool hold_wind = false;
   std::vector<int> continuation;
@@ -128,16 +144,21 @@ struct SolveOptions {
 void addSolveOptions(CLI::App* sub, SolveOptions& s) {
   sub->add_option("--scenarios", s.scenarios, "scenario YAML (default: the package's config/scenarios.yaml)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--nodes", s.nodes, "control nodes of the final grid (default 41)");
-  sub->add_option("--steps", s.steps, "RK4 steps of the optimization, at least (default 1000)");
+  sub->add_option("--nodes", s.nodes, "control nodes of the final grid (default: config/planner.yaml)")
+      ->capture_default_str();
+  sub->add_option("--steps", s.steps, "RK4 steps of the optimization, at least (default: config/planner.yaml)")
+      ->capture_default_str();
   sub->add_option("--sharpness", s.sharpness,
                   "second phase on the smooth KS envelope of the path constraints with this sharpness (scaled units; "
                   "default 200; 0: exact maxima only)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--refine", s.refine,
-                  "the converged plan is polished and returned on this many times more steps (default 8; 1: off)")
+                  "the converged plan is polished and returned on this many times more steps (default: "
+                  "config/planner.yaml; 1: off)")
+      ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default 180)");
+  sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default: config/planner.yaml)")
+      ->capture_default_str();
   sub->add_flag("--quiet", s.quiet, "no progress on stderr");
   sub->add_option("--continuation", s.continuation,
                   "coarser grids solved first, each warm-starting the next (e.g. --continuation 41 for --nodes 81)")
