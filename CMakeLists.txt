@@ -13,8 +13,8 @@ if(ASCENT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
-  message_generation)
+find_package(catkin REQUIRED COMPONENTS roscpp roslib std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
+  trajectory_msgs actionlib actionlib_msgs diagnostic_updater diagnostic_msgs tf2_ros message_generation)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -23,12 +23,14 @@ find_package(CLI11 REQUIRED)
 
 add_message_files(FILES PlanControls.msg PlanTrajectory.msg ReferenceState.msg WindProfile.msg)
 add_service_files(FILES PlanAscent.srv)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
+add_action_files(FILES PlanAscent.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs actionlib_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ascent_planner_core
-  CATKIN_DEPENDS roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs message_runtime
+  CATKIN_DEPENDS roscpp roslib std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs trajectory_msgs actionlib
+    actionlib_msgs diagnostic_updater diagnostic_msgs tf2_ros message_runtime
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
@@ -73,10 +75,12 @@ target_compile_options(ascent_plan PRIVATE -Wall -Wextra)
 
 # ---------------------------------------------------------------------------------------------
 # ROS node: a thin layer over the core; all message conversion lives in src/ros/ros_conversions.cpp.
+# It finds config/ through roslib (ROS_PACKAGE_PATH): the source tree in the devel space,
+# share/ascent_planner/config in an install space.
 add_library(ascent_planner_ros src/ros/ros_conversions.cpp src/ros/planner_node.cpp)
 target_include_directories(ascent_planner_ros PUBLIC include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(ascent_planner_ros PUBLIC ascent_planner_core ${catkin_LIBRARIES})
-target_compile_definitions(ascent_planner_ros PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+target_compile_options(ascent_planner_ros PRIVATE -Wall -Wextra)
 add_dependencies(ascent_planner_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 add_executable(ascent_planner_node src/ros/ascent_planner_node.cpp)
 target_link_libraries(ascent_planner_node ascent_planner_ros)
@@ -87,6 +91,10 @@ install(TARGETS ascent_planner_core ascent_planner_ros ascent_planner_node ascen
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ascent_planner/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# rosrun ascent_planner plan_client.py / static_frame from an install space (shebang set to
+# PYTHON_EXECUTABLE). scripts/check_install plans case 1 from a temporary install prefix alone.
+catkin_install_python(PROGRAMS scripts/plan_client.py scripts/static_frame
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -106,6 +114,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_solver ascent_planner_core)
   target_compile_definitions(test_solver PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
+  # Message conversions, the action / service field match (no master).
+  catkin_add_gtest(test_ros_conversions test/test_ros_conversions.cpp test/test_main.cpp)
+  target_link_libraries(test_ros_conversions ascent_planner_ros)
+  target_compile_definitions(test_ros_conversions PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
   # Command line and scripts (plot_ascent, reproduce_paper), unittest with JUnit output.
   catkin_run_tests_target("pyunit" test_scripts "pyunit-test_scripts.xml"
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_scripts.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_scripts.xml"
@@ -117,4 +130,6 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_planner_node_ros PRIVATE include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
   target_link_libraries(test_planner_node_ros ascent_planner_ros ${catkin_LIBRARIES})
   add_dependencies(test_planner_node_ros ascent_planner_node ${PROJECT_NAME}_generate_messages_cpp)
+  # Parameter checks at startup and the launch file's args (Python, spawns the node).
+  add_rostest(test/planner_params.test DEPENDENCIES ascent_planner_node ${PROJECT_NAME}_generate_messages_py)
 endif()

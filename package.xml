@@ -5,8 +5,9 @@
   <description>
     Optimal three-dimensional ascent of a stratospheric airship (VIA-200) through the jet stream:
     a ROS-free flight-model and trajectory-optimization core (NLopt SLSQP), a command-line tool,
-    and a roscpp node offering the PlanAscent service and publishing the plan for a tracking
-    controller.
+    and a roscpp node offering the PlanAscent service and action and publishing the plan
+    (nav_msgs/Path, trajectory_msgs/MultiDOFJointTrajectory) and a reference stream with its tf
+    frame for a tracking controller.
   </description>
   <maintainer email="maintainers@ascent-planner.org">ascent_planner maintainers</maintainer>
   <license>BSD-3-Clause</license>
@@ -14,11 +15,18 @@
   <buildtool_depend>catkin</buildtool_depend>
 
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>trajectory_msgs</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>tf2_ros</depend>
   <depend>eigen</depend>
   <depend>nlopt</depend>
   <depend>yaml-cpp</depend>
@@ -26,6 +34,14 @@
   <build_depend>nlohmann-json-dev</build_depend>
   <build_depend>cli11</build_depend>
   <exec_depend>message_runtime</exec_depend>
+  <!-- scripts/plan_client.py, scripts/static_frame (installed); plot_ascent, plot_wind -->
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- launch/view.launch -->
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -1,26 +1,34 @@
 <launch>
-  <!-- The ascent planner: /plan_ascent service, latched ~path ~trajectory ~markers, ~reference. -->
-  <arg name="config_file" default="$(find ascent_planner)/config/via200.yaml"/>
-  <arg name="scenarios_file" default="$(find ascent_planner)/config/scenarios.yaml"/>
-  <arg name="default_scenario" default="case2"/>
-  <arg name="frame_id" default="map"/>
-  <arg name="reference_rate" default="10.0"/>
-  <arg name="nodes" default="41"/>
-  <arg name="steps" default="1000"/>
-  <!-- the converged plan is polished and returned on refine x steps RK4 steps (1: off) -->
-  <arg name="refine" default="8"/>
-  <arg name="max_solve_time" default="180.0"/>
+  <!-- The ascent planner: the /plan_ascent service and the ~plan_ascent action, latched ~path,
+       ~trajectory, ~multi_dof_trajectory and ~markers, the ~reference stream with its tf frame,
+       /diagnostics. Every arg defaults to empty, which leaves the node's own default: the
+       package's config/ files, config/planner.yaml for solver, nodes, steps, refine and
+       max_solve_time, the scenario file's default scenario, frame "map", 10 Hz. A given arg
+       sets the node parameter of the same name (README "ROS interface"). -->
+  <arg name="config_file" default=""/>
+  <arg name="scenarios_file" default=""/>
+  <arg name="planner_file" default=""/>
+  <arg name="default_scenario" default=""/>
+  <arg name="frame_id" default=""/>
+  <arg name="reference_rate" default=""/>
+  <arg name="solver" default=""/>
+  <arg name="nodes" default=""/>
+  <arg name="steps" default=""/>
+  <arg name="refine" default=""/>
+  <arg name="max_solve_time" default=""/>
   <arg name="output" default="screen"/>
 
   <node pkg="ascent_planner" type="ascent_planner_node" name="ascent_planner" output="$(arg output)" required="true">
-    <param name="config_file" value="$(arg config_file)"/>
-    <param name="scenarios_file" value="$(arg scenarios_file)"/>
-    <param name="default_scenario" value="$(arg default_scenario)"/>
-    <param name="frame_id" value="$(arg frame_id)"/>
-    <param name="reference_rate" value="$(arg reference_rate)"/>
-    <param name="nodes" value="$(arg nodes)"/>
-    <param name="steps" value="$(arg steps)"/>
-    <param name="refine" value="$(arg refine)"/>
-    <param name="max_solve_time" value="$(arg max_solve_time)"/>
+    <param if="$(eval arg('config_file') != '')" name="config_file" type="str" value="$(arg config_file)"/>
+    <param if="$(eval arg('scenarios_file') != '')" name="scenarios_file" type="str" value="$(arg scenarios_file)"/>
+    <param if="$(eval arg('planner_file') != '')" name="planner_file" type="str" value="$(arg planner_file)"/>
+    <param if="$(eval arg('default_scenario') != '')" name="default_scenario" type="str" value="$(arg default_scenario)"/>
+    <param if="$(eval arg('frame_id') != '')" name="frame_id" type="str" value="$(arg frame_id)"/>
+    <param if="$(eval arg('reference_rate') != '')" name="reference_rate" type="double" value="$(arg reference_rate)"/>
+    <param if="$(eval arg('solver') != '')" name="solver" type="str" value="$(arg solver)"/>
+    <param if="$(eval arg('nodes') != '')" name="nodes" type="int" value="$(arg nodes)"/>
+    <param if="$(eval arg('steps') != '')" name="steps" type="int" value="$(arg steps)"/>
+    <param if="$(eval arg('refine') != '')" name="refine" type="int" value="$(arg refine)"/>
+    <param if="$(eval arg('max_solve_time') != '')" name="max_solve_time" type="double" value="$(arg max_solve_time)"/>
   </node>
 </launch>

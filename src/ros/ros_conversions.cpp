@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#include <ros/serialization.h>
 
 namespace ascent_planner {
 namespace ros_conversions {
@@ -100,6 +105,54 @@ PlanTrajectory toTrajectory(const AirshipDynamics& model, const PlanResult& plan
   return m;
 }
 
+trajectory_msgs::MultiDOFJointTrajectoryPoint toMultiDofPoint(const AirshipDynamics& model, const State& x,
+                                                              const Control& u, double t) {
+  const State xdot = model.rates(x, u);
+  const FlightQuantities q = model.quantities(x, u);
+  const double V = x(kSpeed), cg = std::cos(x(kGamma)), sg = std::sin(x(kGamma)), cp = std::cos(x(kHeading)),
+               sp = std::sin(x(kHeading));
+  const double Vd = xdot(kSpeed), gd = xdot(kGamma), pd = xdot(kHeading), hd = xdot(kAltitude);
+  trajectory_msgs::MultiDOFJointTrajectoryPoint p;
+  geometry_msgs::Transform pose;
+  const geometry_msgs::Point pos = toEnuPoint(x);
+  pose.translation.x = pos.x;
+  pose.translation.y = pos.y;
+  pose.translation.z = pos.z;
+  pose.rotation = toEnuOrientation(x);
+  p.transforms.push_back(pose);
+  geometry_msgs::Twist v;
+  v.linear.x = q.inertial_velocity_east_mps;
+  v.linear.y = q.inertial_velocity_north_mps;
+  v.linear.z = q.inertial_velocity_up_mps;
+  // The orientation is Rz(pi/2 - psi) Ry(-gamma): omega = -psi_dot z + (-gamma_dot) Rz y, in ENU.
+  v.angular.x = gd * cp;
+  v.angular.y = -gd * sp;
+  v.angular.z = -pd;
+  p.velocities.push_back(v);
+  // d/dt of the air velocity V (cos g sin psi, cos g cos psi, sin g) (ENU), plus the wind's
+  // dW/dh h_dot (the wind depends on altitude only, MODEL-NOTES "Jet stream").
+  geometry_msgs::Twist a;
+  a.linear.x = Vd * cg * sp - V * gd * sg * sp + V * pd * cg * cp + q.wind.deast_dh * hd;
+  a.linear.y = Vd * cg * cp - V * gd * sg * cp - V * pd * cg * sp + q.wind.dnorth_dh * hd;
+  a.linear.z = Vd * sg + V * gd * cg;
+  p.accelerations.push_back(a);
+  p.time_from_start = ros::Duration(t);
+  return p;
+}
+
+trajectory_msgs::MultiDOFJointTrajectory toMultiDofTrajectory(const AirshipDynamics& model, const PlanResult& plan,
+                                                              const std::string& frame_id, const ros::Time& start) {
+  trajectory_msgs::MultiDOFJointTrajectory m;
+  m.header.frame_id = frame_id;
+  m.header.stamp = start;
+  m.joint_names.push_back(kReferenceFrame);
+  const Trajectory& tr = plan.trajectory;
+  m.points.reserve(tr.size());
+  for (std::size_t k = 0; k < tr.size(); ++k)
+    m.points.push_back(toMultiDofPoint(model, tr.states[k], tr.controls[k], tr.time_s[k]));
+  return m;
+}
+
 visualization_msgs::MarkerArray toMarkers(const PlanResult& plan, const std::string& frame_id, const ros::Time& stamp) {
   visualization_msgs::MarkerArray arr;
   const ConstraintBounds& b = plan.scenario.bounds;
@@ -166,6 +219,17 @@ visualization_msgs::MarkerArray toMarkers(const PlanResult& plan, const std::str
   return arr;
 }
 
+void sampleAt(const PlanResult& plan, double t, State& x, Control& u) {
+  const Trajectory& tr = plan.trajectory;
+  t = std::max(0.0, std::min(t, tr.time_s.back()));
+  const auto it = std::upper_bound(tr.time_s.begin(), tr.time_s.end(), t);
+  const std::size_t k1 = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.time_s.begin(), 1), tr.size() - 1),
+                    k0 = k1 - 1;
+  const double w = tr.time_s[k1] > tr.time_s[k0] ? (t - tr.time_s[k0]) / (tr.time_s[k1] - tr.time_s[k0]) : 0.0;
+  x = (1 - w) * tr.states[k0] + w * tr.states[k1];
+  u = plan.schedule.at(t);
+}
+
 ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan, double t, const std::string& frame_id,
                            const ros::Time& stamp) {
   ReferenceState r;
@@ -174,18 +238,16 @@ ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan,
   const Trajectory& tr = plan.trajectory;
   if (tr.empty()) return r;
   t = std::max(0.0, std::min(t, tr.time_s.back()));
-  const auto it = std::upper_bound(tr.time_s.begin(), tr.time_s.end(), t);
-  const std::size_t k1 = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.time_s.begin(), 1), tr.size() - 1),
-                    k0 = k1 - 1;
-  const double w = tr.time_s[k1] > tr.time_s[k0] ? (t - tr.time_s[k0]) / (tr.time_s[k1] - tr.time_s[k0]) : 0.0;
-  const State x = (1 - w) * tr.states[k0] + w * tr.states[k1];
-  const Control u = plan.schedule.at(t);
+  State x;
+  Control u;
+  sampleAt(plan, t, x, u);
   const FlightQuantities q = model.quantities(x, u);
   r.time_from_start = t;
   r.speed = x(kSpeed);
   r.gamma = x(kGamma);
   r.heading = x(kHeading);
   r.position = toEnuPoint(x);
+  r.orientation = toEnuOrientation(x);
   r.inertial_velocity.x = q.inertial_velocity_east_mps;
   r.inertial_velocity.y = q.inertial_velocity_north_mps;
   r.inertial_velocity.z = q.inertial_velocity_up_mps;
@@ -195,6 +257,32 @@ ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan,
   r.bank = u(kBank);
   r.final = t >= tr.time_s.back();
   return r;
+}
+
+trajectory_msgs::MultiDOFJointTrajectory toReferenceSetpoint(const AirshipDynamics& model, const PlanResult& plan,
+                                                             double t, const std::string& frame_id,
+                                                             const ros::Time& stamp) {
+  trajectory_msgs::MultiDOFJointTrajectory m;
+  m.header.frame_id = frame_id;
+  m.header.stamp = stamp;
+  m.joint_names.push_back(kReferenceFrame);
+  if (plan.trajectory.empty()) return m;
+  State x;
+  Control u;
+  sampleAt(plan, t, x, u);
+  m.points.push_back(toMultiDofPoint(model, x, u, 0.0));
+  return m;
+}
+
+geometry_msgs::TransformStamped toReferenceTransform(const ReferenceState& ref) {
+  geometry_msgs::TransformStamped tf;
+  tf.header = ref.header;
+  tf.child_frame_id = kReferenceFrame;
+  tf.transform.translation.x = ref.position.x;
+  tf.transform.translation.y = ref.position.y;
+  tf.transform.translation.z = ref.position.z;
+  tf.transform.rotation = ref.orientation;
+  return tf;
 }
 
 visualization_msgs::Marker toReferenceMarker(const ReferenceState& ref) {
@@ -217,6 +305,96 @@ visualization_msgs::Marker toReferenceMarker(const ReferenceState& ref) {
   m.color.a = 1.0;
   return m;
 }
+
+std::uint8_t planStatus(const PlanResult& plan) {
+  using R = PlanAscent::Response;
+  if (plan.success) return R::STATUS_SUCCESS;
+  const std::string& s = plan.status;
+  if (s == "INVALID_REQUEST") return R::STATUS_INVALID_REQUEST;
+  if (s == "FORCED_STOP") return R::STATUS_CANCELLED;  // on_iteration returned false
+  if (s == "MAXTIME_REACHED") return R::STATUS_TIMEOUT;
+  if (s == "FTOL_REACHED" || s == "XTOL_REACHED" || s == "SUCCESS") return R::STATUS_VERIFICATION_FAILED;
+  return R::STATUS_NOT_CONVERGED;
+}
+
+const char* statusName(std::uint8_t status) {
+  using R = PlanAscent::Response;
+  switch (status) {
+    case R::STATUS_SUCCESS:
+      return "SUCCESS";
+    case R::STATUS_INVALID_REQUEST:
+      return "INVALID_REQUEST";
+    case R::STATUS_NOT_CONVERGED:
+      return "NOT_CONVERGED";
+    case R::STATUS_VERIFICATION_FAILED:
+      return "VERIFICATION_FAILED";
+    case R::STATUS_TIMEOUT:
+      return "TIMEOUT";
+    case R::STATUS_BUSY:
+      return "BUSY";
+    case R::STATUS_CANCELLED:
+      return "CANCELLED";
+  }
+  return "UNKNOWN";
+}
+
+PlanAscent::Response toResponse(const AirshipDynamics& model, const PlanResult& plan, const std::string& frame_id,
+                                const ros::Time& start) {
+  PlanAscent::Response res;
+  res.success = plan.success;
+  res.status = planStatus(plan);
+  res.status_text = plan.status;
+  res.message = plan.message;
+  res.path = toPath(plan.trajectory, frame_id, start);
+  res.controls = toPlanControls(model, plan);
+  res.trajectory = toTrajectory(model, plan, frame_id, start);
+  res.final_time = plan.final_time_s;
+  res.energy = plan.energy;
+  res.cost = plan.cost;
+  res.max_violation = plan.verification.max_violation;
+  res.iterations = plan.iterations;
+  res.solve_time = plan.solve_time_s;
+  return res;
+}
+
+PlanAscent::Response notPlanned(std::uint8_t status, const std::string& message, const std::string& frame_id,
+                                const ros::Time& stamp) {
+  PlanAscent::Response res;
+  res.success = false;
+  res.status = status;
+  res.status_text = statusName(status);
+  res.message = message;
+  res.path.header.frame_id = res.trajectory.header.frame_id = frame_id;
+  res.path.header.stamp = res.trajectory.header.stamp = stamp;
+  return res;
+}
+
+namespace {
+
+/// Copies a message into another type with the same fields (the same MD5) through its bytes.
+template <class To, class From>
+To sameFields(const From& from) {
+  namespace ser = ros::serialization;
+  if (std::strcmp(ros::message_traits::md5sum<To>(), ros::message_traits::md5sum<From>()) != 0)
+    throw std::logic_error(std::string(ros::message_traits::datatype<From>()) + " and " +
+                           ros::message_traits::datatype<To>() +
+                           " no longer have the same fields: keep action/PlanAscent.action and srv/PlanAscent.srv "
+                           "in step");
+  const std::uint32_t n = ser::serializationLength(from);
+  std::vector<std::uint8_t> bytes(n);
+  ser::OStream out(bytes.data(), n);
+  ser::serialize(out, from);
+  To to;
+  ser::IStream in(bytes.data(), n);
+  ser::deserialize(in, to);
+  return to;
+}
+
+}  // namespace
+
+PlanAscent::Request toRequest(const PlanAscentGoal& goal) { return sameFields<PlanAscent::Request>(goal); }
+
+PlanAscentResult toResult(const PlanAscent::Response& response) { return sameFields<PlanAscentResult>(response); }
 
 }  // namespace ros_conversions
 }  // namespace ascent_planner
