@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     spinner.start();
     ros::waitForShutdown();
   } catch (const std::exception& e) {
-    ROS_FATAL_STREAM("ascent_planner: " << e.what());
+    ROS_FATAL_STREAM_NAMED("startup", "ascent_planner: " << e.what());
     return 1;
   }
   return 0;
