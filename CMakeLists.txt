@@ -81,7 +81,7 @@ target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)
 target_compile_definitions(ascent_planner_core PUBLIC EIGEN_MPL2_ONLY)
 
 # Command-line tool (no master needed): rosrun ascent_planner ascent_plan ...
-add_executable(ascent_plan src/cli/ascent_plan.cpp src/cli/model_report.cpp src/cli/plan_json.cpp)
+add_executable(ascent_plan src/cli/ascent_plan.cpp src/cli/model_report.cpp src/cli/plan_json.cpp src/cli/sweep.cpp)
 target_link_libraries(ascent_plan ascent_planner_core nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(ascent_plan PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_compile_options(ascent_plan PRIVATE -Wall -Wextra)
@@ -111,21 +111,25 @@ catkin_install_python(PROGRAMS scripts/plan_client.py scripts/static_frame
 
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_model
+  # Fast unit tests (the model, the NLP layer, the planner's pieces, one small plan per backend).
+  catkin_add_gtest(test_unit
     test/test_atmosphere_wind.cpp
     test/test_vehicle.cpp
     test/test_dynamics.cpp
     test/test_config.cpp
     test/test_wind_profiles.cpp
     test/test_planner_defaults.cpp
+    test/test_nlp.cpp
     test/test_main.cpp)
-  target_link_libraries(test_model ascent_planner_core)
-  target_compile_definitions(test_model PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  target_link_libraries(test_unit ascent_planner_core)
+  target_compile_definitions(test_unit PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     ASCENT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
+  # Slow end-to-end solves: the paper's cases, soundings, replans, failures.
   catkin_add_gtest(test_solver test/test_solver.cpp test/test_main.cpp)
   target_link_libraries(test_solver ascent_planner_core)
-  target_compile_definitions(test_solver PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_compile_definitions(test_solver PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    ASCENT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
   # Message conversions, the action / service field match (no master).
   catkin_add_gtest(test_ros_conversions test/test_ros_conversions.cpp test/test_main.cpp)

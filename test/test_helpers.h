@@ -6,6 +6,8 @@
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/io/config_loader.h"
+#include "ascent_planner/io/planner_defaults.h"
+#include "ascent_planner/io/scenario_loader.h"
 
 namespace ascent_planner {
 namespace test {
@@ -17,6 +19,22 @@ inline std::string configPath(const std::string& file = "via200.yaml") {
 inline const PlannerConfig& defaultConfig() {
   static const PlannerConfig c = loadConfig(configPath());
   return c;
+}
+
+/// The planner defaults of config/planner.yaml (their one source).
+inline PlanOptions planOptions() {
+  static const PlanOptions o = loadPlannerDefaults(configPath("planner.yaml"));
+  return o;
+}
+
+inline const ScenarioSet& scenarios() {
+  static const ScenarioSet s = loadScenarios(configPath("scenarios.yaml"), defaultConfig());
+  return s;
+}
+
+/// The model of a scenario (its wind, atmosphere and site).
+inline AirshipDynamics modelFor(const Scenario& s) {
+  return AirshipDynamics(defaultConfig().model, makeEnvironment(defaultConfig(), s));
 }
 
 /// A random state inside the flight envelope and a random admissible control.

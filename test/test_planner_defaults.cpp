@@ -38,18 +38,20 @@ std::string errorOf(const std::string& yaml) {
 
 TEST(PlannerDefaults, TheFileGivesTheDocumentedDefaults) {
   const PlanOptions o = loadPlannerDefaults(test::configPath("planner.yaml"));
-  EXPECT_EQ(o.backend, SolverBackend::kSlsqp);
+  EXPECT_EQ(o.backend, SolverBackend::kIpopt);
+  EXPECT_TRUE(o.exact_hessian);
   EXPECT_EQ(o.nodes, 41);
   EXPECT_EQ(o.min_total_steps, 1000);
   EXPECT_EQ(o.refine_steps_factor, 8);
   EXPECT_DOUBLE_EQ(o.max_time_s, 180.0);
-  // Only those five: the rest keeps PlanOptions' values.
-  EXPECT_DOUBLE_EQ(o.aggregation_sharpness, PlanOptions().aggregation_sharpness);
-  EXPECT_EQ(o.segments, PlanOptions().segments);
+  EXPECT_NO_THROW(validate(o));
+  // PlanOptions itself has no usable defaults for these: the file is their one source.
+  EXPECT_THROW(validate(PlanOptions()), std::invalid_argument);
 }
 
 TEST(PlannerDefaults, EachKeyIsRead) {
-  EXPECT_EQ(parsePlannerDefaults(withKey("solver", "ipopt")).backend, SolverBackend::kIpopt);
+  EXPECT_EQ(parsePlannerDefaults(withKey("solver", "slsqp")).backend, SolverBackend::kSlsqp);
+  EXPECT_FALSE(parsePlannerDefaults(withKey("hessian", "limited-memory")).exact_hessian);
   EXPECT_EQ(parsePlannerDefaults(withKey("nodes", "81")).nodes, 81);
   EXPECT_EQ(parsePlannerDefaults(withKey("steps", "4000")).min_total_steps, 4000);
   EXPECT_EQ(parsePlannerDefaults(withKey("refine", "1")).refine_steps_factor, 1);

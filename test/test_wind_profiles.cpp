@@ -265,19 +265,6 @@ TEST(SoundingProfile, RawSplineIsSmoothWithoutOvershootAndMatchesFiniteDifferenc
   }
 }
 
-TEST(SoundingProfile, APlanWithTheSharedSoundingConvergesOrFailsWithAReason) {
-  const auto& cfg = test::defaultConfig();
-  const ScenarioSet set = loadScenarios(test::configPath("scenarios.yaml"), cfg);
-  Scenario sc = set.get("case2");
-  sc.wind = "file:" + kSounding;
-  validateScenario(sc, cfg);
-  PlanOptions po;
-  po.max_time_s = 40.0;
-  const PlanResult r = planAscent(AirshipDynamics(cfg.model, makeEnvironment(cfg, sc)), sc, po);
-  EXPECT_FALSE(r.message.empty());
-  if (r.success) EXPECT_LE(r.verification.terminal_position_error_m, 0.1);
-}
-
 TEST(SoundingProfile, AProfileBelowTheTargetNeedsHold) {
   const std::string path =
       writeTemp("short_profile.csv", "altitude_m,wind_east_mps,wind_north_mps\n0,1,0\n10000,10,0\n");

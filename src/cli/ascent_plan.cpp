@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -178,43 +179,58 @@ struct SolveOptions {
   std::string scenarios;
   std::string scenario;
   std::string csv;
+  std::string solver = toString(plannerDefaults().backend);
+  std::string hessian = plannerDefaults().exact_hessian ? "exact" : "limited-memory";
   int nodes = plannerDefaults().nodes;
   int steps = plannerDefaults().min_total_steps;
   int refine = plannerDefaults().refine_steps_factor;
-  double sharpness = PlanOptions().aggregation_sharpness;
   double max_time_s = plannerDefaults().max_time_s;
   bool quiet = false;
   bool hold_wind = false;
-  std::vector<int> continuation;
 };
 
-void addSolveOptions(CLI::App* sub, SolveOptions& s) {
+/// The options every planning command takes. `solvers` lists what --solver accepts.
+void addSolveOptions(CLI::App* sub, SolveOptions& s, const std::vector<std::string>& solvers) {
   sub->add_option("--scenarios", s.scenarios, "scenario YAML (default: the package's config/scenarios.yaml)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--solver", s.solver, "NLP backend (default: config/planner.yaml)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(solvers));
+  sub->add_option("--hessian", s.hessian,
+                  "ipopt: the Newton Hessian of the Lagrangian or a limited-memory BFGS approximation (default: "
+                  "config/planner.yaml)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"exact", "limited-memory"}));
   sub->add_option("--nodes", s.nodes, "control nodes of the final grid (default: config/planner.yaml)")
       ->capture_default_str();
   sub->add_option("--steps", s.steps, "RK4 steps of the optimization, at least (default: config/planner.yaml)")
       ->capture_default_str();
-  sub->add_option("--sharpness", s.sharpness,
-                  "second phase on the smooth KS envelope of the path constraints with this sharpness (scaled units; "
-                  "default 200; 0: exact maxima only)")
-      ->check(CLI::NonNegativeNumber);
   sub->add_option("--refine", s.refine,
-                  "the converged plan is polished and returned on this many times more steps (default: "
+                  "the solved plan is polished and returned on this many times more steps (default: "
                   "config/planner.yaml; 1: off)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 64));
+      ->capture_default_str();
   sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default: config/planner.yaml)")
       ->capture_default_str();
   sub->add_flag("--quiet", s.quiet, "no progress on stderr");
-  sub->add_option("--continuation", s.continuation,
-                  "coarser grids solved first, each warm-starting the next (e.g. --continuation 41 for --nodes 81)")
-      ->delimiter(',');
   sub->add_flag("--hold-wind", s.hold_wind, "allow a wind profile that stops below the target (hold its last value)");
 }
 
 std::string scenariosPath(const SolveOptions& s) {
   return s.scenarios.empty() ? cli::defaultConfigDir() + "/scenarios.yaml" : s.scenarios;
+}
+
+/// PlanOptions from the command line (the backend given separately: bench runs several).
+PlanOptions planOptions(const SolveOptions& s, SolverBackend backend) {
+  PlanOptions po = plannerDefaults();
+  po.backend = backend;
+  po.exact_hessian = s.hessian == "exact";
+  po.nodes = s.nodes;
+  po.min_total_steps = s.steps;
+  po.refine_steps_factor = s.refine;
+  po.max_time_s = s.max_time_s;
+  validate(po);  // a bad flag is an error naming it, before any work
+  if (!s.quiet) po.on_iteration = cli::progressPrinter(std::cerr);
+  return po;
 }
 
 int runSolve(const CommonOptions& o, const SolveOptions& s) {
@@ -225,15 +241,7 @@ int runSolve(const CommonOptions& o, const SolveOptions& s) {
   scenario.hold_wind_above_profile = s.hold_wind;
   validateScenario(scenario, config);
   const AirshipDynamics model(config.model, makeEnvironment(config, scenario));
-  PlanOptions po;
-  po.nodes = s.nodes;
-  po.min_total_steps = s.steps;
-  po.refine_steps_factor = s.refine;
-  po.aggregation_sharpness = s.sharpness;
-  po.max_time_s = s.max_time_s;
-  po.continuation_nodes = s.continuation;
-  if (!s.quiet) po.on_iteration = cli::progressPrinter(std::cerr);
-  const PlanResult r = planAscent(model, scenario, po);
+  const PlanResult r = planAscent(model, scenario, planOptions(s, parseSolverBackend(s.solver)));
   if (!s.csv.empty() && !r.trajectory.empty()) writeTrajectoryCsv(s.csv, model, r.trajectory);
   std::cout << cli::planJson(r).dump(2) << std::endl;
   return r.success ? 0 : 1;
@@ -275,45 +283,52 @@ int runWind(const CommonOptions& o, double step_m, std::optional<double> site) {
 int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
   const PlannerConfig config = loadConfig(configPath(o));
   const ScenarioSet set = loadScenarios(scenariosPath(s), config);
+  std::vector<SolverBackend> backends;
+  if (s.solver == "all")
+    backends = {SolverBackend::kIpopt, SolverBackend::kSlsqp};
+  else
+    backends = {parseSolverBackend(s.solver)};
   struct Row {
     std::string name;
+    SolverBackend backend;
     PlanResult r;
     std::vector<double> times;
   };
   std::vector<Row> rows;
+  std::map<SolverBackend, double> case2_energy;
   for (const char* name : {"case1", "case2", "case3", "case4"}) {
     const Scenario& sc = set.get(name);
     const AirshipDynamics model(config.model, makeEnvironment(config, sc));
-    PlanOptions po;
-    po.nodes = s.nodes;
-    po.min_total_steps = s.steps;
-    po.refine_steps_factor = s.refine;
-    po.aggregation_sharpness = s.sharpness;
-    po.aggregation_sharpness = s.sharpness;
-    po.max_time_s = s.max_time_s;
-    Row row{name, {}, {}};
-    for (int k = 0; k < repeat; ++k) {  // cold start every time
-      row.r = planAscent(model, sc, po);
-      row.times.push_back(row.r.solve_time_s);
+    for (SolverBackend b : backends) {
+      SolveOptions quiet = s;
+      quiet.quiet = true;
+      const PlanOptions po = planOptions(quiet, b);
+      Row row{name, b, {}, {}};
+      for (int k = 0; k < repeat; ++k) {  // cold start every time
+        row.r = planAscent(model, sc, po);
+        row.times.push_back(row.r.solve_time_s);
+        if (!s.quiet) std::cerr << "[bench] " << name << " " << toString(b) << " run " << k + 1 << ": " << row.r.solve_time_s << " s, " << toString(row.r.status) << "\n";
+      }
+      if (std::string(name) == "case2" && row.r.success) case2_energy[b] = row.r.energy;
+      rows.push_back(std::move(row));
     }
-    rows.push_back(std::move(row));
   }
-  const double e2 = rows[1].r.energy;
   struct rusage ru;
   getrusage(RUSAGE_SELF, &ru);
   std::printf(
-      "| case | converged | t_f (h) | energy / case 2 | iterations | objective evals | gradient evals | "
-      "wall median (s) | wall min (s) | wall max (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "| case | solver | verified | t_f (h) | energy / case 2 | first-order residual | iterations | wall median (s) | "
+      "wall min (s) | wall max (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (Row& row : rows) {
     std::sort(row.times.begin(), row.times.end());
-    const double med = row.times[row.times.size() / 2];
-    std::printf("| %s | %s | %.3f | %.3f | %d | %d | %d | %.2f | %.2f | %.2f |\n", row.name.c_str(),
-                row.r.success ? "yes" : "no", row.r.final_time_s / 3600.0, e2 > 0 ? row.r.energy / e2 : 0.0,
-                row.r.iterations, row.r.evaluations, row.r.gradient_evaluations, med, row.times.front(),
-                row.times.back());
+    const double med = row.times[row.times.size() / 2], e2 = case2_energy.count(row.backend) ? case2_energy[row.backend] : 0.0;
+    char energy[32] = "-";
+    if (e2 > 0.0 && row.r.success) std::snprintf(energy, sizeof energy, "%.3f", row.r.energy / e2);
+    std::printf("| %s | %s | %s | %.3f | %s | %.1e | %d | %.3f | %.3f | %.3f |\n", row.name.c_str(), toString(row.backend),
+                row.r.success ? "yes" : toString(row.r.status), row.r.final_time_s / 3600.0, energy, row.r.kkt_residual,
+                row.r.iterations, med, row.times.front(), row.times.back());
   }
-  std::printf("\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, %d run(s) per case\n",
-              ru.ru_maxrss / 1024.0, s.nodes, s.steps, repeat);
+  std::printf("\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, refine %d, %s Hessian, %d run(s) per case\n",
+              ru.ru_maxrss / 1024.0, s.nodes, s.steps, s.refine, s.hessian.c_str(), repeat);
   return 0;
 }
 
@@ -366,7 +381,7 @@ int main(int argc, char** argv) {
   CLI::App* solve =
       app.add_subcommand("solve", "solve one scenario (Eqs. 23-27); prints JSON, exit 0 only if verified");
   addCommon(solve, solve_o);
-  addSolveOptions(solve, solve_s);
+  addSolveOptions(solve, solve_s, {"ipopt", "slsqp"});
   solve->add_option("--scenario", solve_s.scenario, "scenario name (default: the file's default)");
   solve->add_option("--csv", solve_s.csv, "write the trajectory CSV here");
 
@@ -380,10 +395,27 @@ int main(int argc, char** argv) {
   CommonOptions bench_o;
   SolveOptions bench_s;
   int bench_repeat = 1;
-  CLI::App* bench = app.add_subcommand("bench", "solve cases 1-4 from cold start and print a timing table (Markdown)");
+  CLI::App* bench = app.add_subcommand(
+      "bench", "solve cases 1-4 from a cold start with each backend and print a timing table (Markdown)");
   addCommon(bench, bench_o);
-  addSolveOptions(bench, bench_s);
+  bench_s.solver = "all";
+  addSolveOptions(bench, bench_s, {"ipopt", "slsqp", "all"});
   bench->add_option("--repeat", bench_repeat, "runs per case (default 1)")->check(CLI::PositiveNumber);
+
+  CommonOptions sweep_o;
+  SolveOptions sweep_s;
+  cli::SweepOptions sweep_w;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "plan a generated set of requests (stations, headings, weights, winds, replans, soundings); Markdown");
+  addCommon(sweep, sweep_o);
+  addSolveOptions(sweep, sweep_s, {"ipopt", "slsqp"});
+  sweep->add_option("--count", sweep_w.count, "cold-start requests (default 60; 3 mid-flight replans are added for "
+                                              "each of the first 4 verified jet-stream plans)")
+      ->check(CLI::Range(1, 100000));
+  sweep->add_option("--seed", sweep_w.seed, "seed of the generated requests (default 1)");
+  sweep->add_option("--sounding", sweep_w.soundings, "also plan cases 2-4 and 4 generated stations in this sounding")
+      ->check(CLI::ExistingFile);
+  sweep->add_option("--csv", sweep_w.csv, "one row per request");
 
   try {
     app.parse(argc, argv);
@@ -396,6 +428,12 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
     if (solve->parsed()) return runSolve(solve_o, solve_s);
     if (bench->parsed()) return runBench(bench_o, bench_s, bench_repeat);
+    if (sweep->parsed()) {
+      const PlannerConfig config = loadConfig(configPath(sweep_o));
+      const ScenarioSet set = loadScenarios(scenariosPath(sweep_s), config);
+      sweep_s.quiet = true;
+      return cli::runSweep(config, set, planOptions(sweep_s, parseSolverBackend(sweep_s.solver)), sweep_w, std::cout);
+    }
     if (wind->parsed()) return runWind(wind_o, wind_step, wind_site);
     if (rep->parsed()) {
       cli::printModelReport(cli::loadModel(configPath(rep_o), rep_o.wind), std::cout);

@@ -2,11 +2,13 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/io/config_loader.h"
+#include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/planner/ascent_planner.h"
 
 namespace ascent_planner {
@@ -27,6 +29,18 @@ void printModelReport(const Loaded& loaded, std::ostream& out);
 
 /// The JSON object `solve` prints (keys are a public interface).
 nlohmann::json planJson(const PlanResult& r);
+
+/// `ascent_plan sweep`: what to generate and where to write the rows.
+struct SweepOptions {
+  int count = 60;
+  unsigned seed = 1;
+  std::vector<std::string> soundings;
+  std::string csv;
+};
+/// Generates the requests, plans each (`options` as given, a warm start for the replans), prints
+/// the Markdown summary and the failures on `out`; returns 0 (failures are results, not errors).
+int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const PlanOptions& options,
+             const SweepOptions& sweep, std::ostream& out);
 
 /// Progress on a stream at most twice a second: iteration, cost, violation, elapsed time.
 std::function<bool(const IterationInfo&)> progressPrinter(std::ostream& out);

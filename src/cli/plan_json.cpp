@@ -11,15 +11,20 @@ nlohmann::json planJson(const PlanResult& r) {
   const VerificationReport& v = r.verification;
   nlohmann::json stages = nlohmann::json::array();
   for (const StageReport& s : r.stages)
-    stages.push_back({{"nodes", s.nodes},
+    stages.push_back({{"name", s.name},
                       {"status", s.status},
+                      {"detail", s.detail},
+                      {"nodes", s.nodes},
+                      {"steps", s.steps},
                       {"iterations", s.iterations},
-                      {"evaluations", s.evaluations},
                       {"final_time_s", s.final_time_s},
+                      {"max_violation", s.max_violation},
                       {"solve_time_s", s.solve_time_s}});
   return {{"scenario", r.scenario.name},
           {"success", r.success},
-          {"status", r.status},
+          {"status", toString(r.status)},
+          {"solver", toString(r.backend)},
+          {"solver_status", toString(r.solver_status)},
           {"message", r.message},
           {"wind", r.scenario.wind},
           {"xi", r.scenario.xi},
@@ -57,13 +62,16 @@ nlohmann::json planJson(const PlanResult& r) {
 }
 
 std::function<bool(const IterationInfo&)> progressPrinter(std::ostream& out) {
+  // The stages' own clocks restart; the throttle runs on one clock from the first report.
+  const auto start = std::chrono::steady_clock::now();
   auto last = std::make_shared<double>(-1.0);
-  return [&out, last](const IterationInfo& i) {
-    if (i.elapsed_s - *last >= 0.5) {
-      *last = i.elapsed_s;
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "[solve] iter %4d  evals %5d  cost %.6f  violation %.3e  elapsed %.2f s\n",
-                    i.iteration, i.evaluations, i.objective, i.max_violation, i.elapsed_s);
+  return [&out, last, start](const IterationInfo& i) {
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (now - *last >= 0.5) {
+      *last = now;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "[%s] iter %4d  evals %5d  cost %.6f  violation %.3e  elapsed %.2f s\n",
+                    i.stage.c_str(), i.iteration, i.evaluations, i.objective, i.max_violation, now);
       out << buf << std::flush;
     }
     return true;

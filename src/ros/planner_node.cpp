@@ -13,6 +13,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "ascent_planner/io/planner_defaults.h"
+#include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/ros/ros_conversions.h"
 
 namespace ascent_planner {
@@ -20,10 +21,6 @@ namespace ascent_planner {
 namespace {
 
 using Response = PlanAscent::Response;
-
-/// The launch site's elevation a request may give, m above sea level: Earth's land surface
-/// (the Dead Sea shore at -430 m to Everest at 8849 m).
-constexpr double kMinSiteElevationM = -500.0, kMaxSiteElevationM = 9000.0;
 
 void require(const std::string& why, const std::string& name) {
   if (!why.empty()) throw std::invalid_argument(name + ": " + why);
@@ -186,14 +183,10 @@ void PlannerNode::windProfile(const WindProfile::ConstPtr& m) {
     ROS_ERROR_STREAM_NAMED(
         "wind", "wind_profile from '" << m->source << "' rejected: " << why << "; the previous profile stays");
   };
-  if (m->altitude.size() < 2) return reject("altitude needs at least two levels");
-  if (m->wind_east.size() != m->altitude.size()) return reject("wind_east must have as many entries as altitude");
-  if (m->wind_north.size() != m->altitude.size()) return reject("wind_north must have as many entries as altitude");
-  for (std::size_t i = 0; i < m->altitude.size(); ++i) {
-    if (!std::isfinite(m->altitude[i]) || !std::isfinite(m->wind_east[i]) || !std::isfinite(m->wind_north[i]))
-      return reject("entry " + std::to_string(i) + " is not finite");
-    if (i > 0 && !(m->altitude[i] > m->altitude[i - 1]))
-      return reject("altitude must strictly increase (entry " + std::to_string(i) + ")");
+  try {  // the same checks as a file's, with the message's field names
+    validateWindProfile(m->altitude, m->wind_east, m->wind_north, {"altitude", "wind_east", "wind_north"});
+  } catch (const std::invalid_argument& e) {
+    return reject(e.what());
   }
   WindProfileData p{"current", m->altitude, m->wind_east, m->wind_north};
   std::lock_guard<std::mutex> lock(wind_mutex_);
@@ -230,13 +223,7 @@ Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
     s.boundary.target_gamma_rad = req.target_gamma;
   }
   if (req.site_elevation != 0.0) {  // 0: not set
-    if (!std::isfinite(req.site_elevation) || req.site_elevation < kMinSiteElevationM ||
-        req.site_elevation > kMaxSiteElevationM) {
-      std::ostringstream why;
-      why << "site_elevation: must be in [" << kMinSiteElevationM << ", " << kMaxSiteElevationM
-          << "] m above sea level, or 0 for not set (got " << req.site_elevation << ")";
-      throw std::invalid_argument(why.str());
-    }
+    checkSiteElevation(req.site_elevation, "site_elevation");
     s.site_elevation_m = req.site_elevation;
   }
   std::lock_guard<std::mutex> lock(wind_mutex_);
@@ -273,12 +260,12 @@ PlannerNode::Job PlannerNode::prepare(const PlanAscent::Request& req) const {
     }
   }
   job.plan_only = req.plan_only;
-  WindModelPtr wind;
+  FlightEnvironment environment;
   {
     std::lock_guard<std::mutex> lock(wind_mutex_);
-    wind = makeWind(config_.wind, job.scenario.wind);
+    environment = makeEnvironment(config_, job.scenario);
   }
-  job.model = std::make_shared<AirshipDynamics>(base_model_->withWind(wind));
+  job.model = std::make_shared<AirshipDynamics>(base_model_->withEnvironment(environment));
   return job;
 }
 
@@ -299,7 +286,7 @@ void PlannerNode::release(const Outcome& o) {
   if (!o.result) return;
   have_last_result_ = true;
   last_status_ = ros_conversions::planStatus(*o.result);
-  last_status_text_ = o.result->status;
+  last_status_text_ = toString(o.result->status);
   last_message_ = o.result->message;
   last_result_time_ = ros::WallTime::now();
 }
@@ -327,7 +314,7 @@ PlannerNode::Outcome PlannerNode::solve(const Job& job, const Progress& progress
   o.result = std::make_shared<PlanResult>(planAscent(*job.model, job.scenario, po));
   const PlanResult& r = *o.result;
   ROS_INFO_STREAM_NAMED("plan", "plan_ascent: " << ros_conversions::statusName(ros_conversions::planStatus(r)) << " ("
-                                                << r.status << ") t_f = " << r.final_time_s / 3600.0 << " h in "
+                                                << toString(r.solver_status) << ") t_f = " << r.final_time_s / 3600.0 << " h in "
                                                 << r.solve_time_s << " s: " << r.message);
   return o;
 }

@@ -308,12 +308,20 @@ visualization_msgs::Marker toReferenceMarker(const ReferenceState& ref) {
 
 std::uint8_t planStatus(const PlanResult& plan) {
   using R = PlanAscent::Response;
-  if (plan.success) return R::STATUS_SUCCESS;
-  const std::string& s = plan.status;
-  if (s == "INVALID_REQUEST") return R::STATUS_INVALID_REQUEST;
-  if (s == "FORCED_STOP") return R::STATUS_CANCELLED;  // on_iteration returned false
-  if (s == "MAXTIME_REACHED") return R::STATUS_TIMEOUT;
-  if (s == "FTOL_REACHED" || s == "XTOL_REACHED" || s == "SUCCESS") return R::STATUS_VERIFICATION_FAILED;
+  switch (plan.status) {
+    case PlanStatus::kSuccess:
+      return plan.success ? R::STATUS_SUCCESS : R::STATUS_VERIFICATION_FAILED;
+    case PlanStatus::kInvalidRequest:
+      return R::STATUS_INVALID_REQUEST;
+    case PlanStatus::kNotConverged:
+      return R::STATUS_NOT_CONVERGED;
+    case PlanStatus::kVerificationFailed:
+      return R::STATUS_VERIFICATION_FAILED;
+    case PlanStatus::kTimeout:
+      return R::STATUS_TIMEOUT;
+    case PlanStatus::kCancelled:
+      return R::STATUS_CANCELLED;
+  }
   return R::STATUS_NOT_CONVERGED;
 }
 
@@ -343,7 +351,7 @@ PlanAscent::Response toResponse(const AirshipDynamics& model, const PlanResult& 
   PlanAscent::Response res;
   res.success = plan.success;
   res.status = planStatus(plan);
-  res.status_text = plan.status;
+  res.status_text = toString(plan.solver_status);
   res.message = plan.message;
   res.path = toPath(plan.trajectory, frame_id, start);
   res.controls = toPlanControls(model, plan);

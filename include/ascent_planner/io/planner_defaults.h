@@ -1,6 +1,6 @@
 /// @file planner_defaults.h
 /// @brief The planner's defaults (config/planner.yaml), one source for the command line, the
-///        node and the launch file, and the ranges every caller checks those settings against.
+///        node and the launch file (the ranges they are checked against are ascent_planner.h's).
 #pragma once
 
 #include <string>
@@ -10,17 +10,9 @@
 
 namespace ascent_planner {
 
-/// The accepted range of each setting, shared by the file, the node's parameters and requests.
-/// Each returns "" for an accepted value, else why not, e.g. "must be in [3, 401] (got 0)"; the
-/// caller prefixes the name it knows the setting by.
-std::string checkNodes(int nodes);              ///< [3, 401]
-std::string checkSteps(int steps, int nodes);   ///< [nodes - 1, 100000]: at least one step per interval
-std::string checkRefine(int refine);            ///< [1, 64]
-std::string checkMaxSolveTime(double seconds);  ///< (0, 3600] s
-
-/// Reads `solver`, `nodes`, `steps`, `refine` and `max_solve_time` into PlanOptions::backend,
-/// nodes, min_total_steps, refine_steps_factor and max_time_s; every other field keeps its
-/// PlanOptions default. Every key is required and an unknown key is rejected.
+/// Reads `solver`, `hessian`, `nodes`, `steps`, `refine` and `max_solve_time` into
+/// PlanOptions::backend, exact_hessian, nodes, min_total_steps, refine_steps_factor and max_time_s;
+/// every other field keeps its PlanOptions default. Every key is required and an unknown key is rejected.
 /// @throws InputError naming the file and the key, e.g. "planner.yaml: nodes: must be an integer".
 PlanOptions loadPlannerDefaults(const std::string& path);
 /// The same from YAML text; `source` names it in messages.

@@ -24,15 +24,17 @@ struct WarmStart {
   Trajectory states;
 };
 
+/// The settings of a plan. The first six come from config/planner.yaml (loadPlannerDefaults in
+/// io/planner_defaults.h), their one source; the zeros here are rejected by validate().
 struct PlanOptions {
-  SolverBackend backend = SolverBackend::kIpopt;  ///< `--solver`, `~solver`
-  int nodes = 41;                                 ///< control nodes (nodes - 1 shooting intervals)
-  int min_total_steps = 1000;                     ///< RK4 steps of the optimization, at least
-  /// The solved plan is polished and returned on refine_steps_factor x the optimization's RK4
-  /// steps (1: off); docs/RESULTS.md measures why the finer grid is needed.
-  int refine_steps_factor = 8;
-  double max_time_s = 180.0;  ///< wall-clock limit of the whole plan
-  /// Ipopt: the exact Hessian of the Lagrangian (true) or limited-memory BFGS (false).
+  SolverBackend backend = SolverBackend::kIpopt;  ///< `solver`
+  int nodes = 0;                                  ///< `nodes`: control nodes (nodes - 1 shooting intervals)
+  int min_total_steps = 0;                        ///< `steps`: RK4 steps of the optimization, at least
+  /// `refine`: the solved plan is polished and returned on refine_steps_factor x the
+  /// optimization's RK4 steps (1: off); docs/RESULTS.md measures why the finer grid is needed.
+  int refine_steps_factor = 0;
+  double max_time_s = 0.0;  ///< `max_solve_time`: wall-clock limit of the whole plan, s
+  /// `hessian`: Ipopt uses the Newton Hessian of the Lagrangian (true) or limited-memory BFGS.
   bool exact_hessian = true;
   VerificationTolerances tolerances;
   /// A warm start (e.g. the previous plan shifted to the new start when replanning); otherwise
@@ -42,7 +44,14 @@ struct PlanOptions {
   std::function<bool(const IterationInfo&)> on_iteration;
 };
 
-/// Checks the options. @throws std::invalid_argument naming the field.
+/// The accepted range of each setting, shared by the defaults file, the node's parameters and
+/// requests. Each returns "" for an accepted value, else why not, e.g. "must be in [3, 401] (got
+/// 0)"; the caller prefixes the name it knows the setting by.
+std::string checkNodes(int nodes);              ///< [3, 401]
+std::string checkSteps(int steps, int nodes);   ///< [nodes - 1, 100000]: at least one step per interval
+std::string checkRefine(int refine);            ///< [1, 64]
+std::string checkMaxSolveTime(double seconds);  ///< (0, 3600] s
+/// All of them. @throws std::invalid_argument "<field> <why>".
 void validate(const PlanOptions& options);
 
 /// How a plan ended.

@@ -27,8 +27,9 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 constexpr double kPolishTolerance = 1e-9;
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
 constexpr double kKktTolerance = 1e-3;
-/// Steps per control interval of the coarse first solve, as a fraction of the requested ones.
-constexpr int kCoarseDivisor = 5;
+/// Steps per control interval of the coarse first solve: a fifth of the requested ones, but at
+/// least five (RK4 steps of ~80 s on a 5-hour, 41-node plan; longer ones integrate too poorly).
+constexpr int kCoarseDivisor = 5, kCoarseMinSteps = 5;
 
 /// What one phase returns: its outcome, the point it reached and the transcription it solved.
 struct PhaseResult {
@@ -97,7 +98,8 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
 struct Polished {
   std::unique_ptr<MultipleShooting> nlp;
   Eigen::VectorXd z;
-  PolishResult polish;
+  PolishResult polish;  ///< of the last polish run
+  bool equalities = false;  ///< the defects and terminal rows met the polish tolerance
   std::string detail;
 };
 
@@ -115,6 +117,7 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   try {
     out.polish = polishFeasibility(*out.nlp, out.z, kPolishTolerance, PolishRows::kEqualities);
     out.z = out.polish.z;
+    out.equalities = out.polish.converged;
     NlpData d = out.nlp->createData();
     out.nlp->evaluate(out.z, false, d);
     if (out.polish.converged && maxViolation(*out.nlp, d) > kPolishTolerance) {
@@ -123,7 +126,14 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
       out.polish.iterations += all.iterations;
       out.polish.final_violation = all.final_violation;
       out.polish.converged = all.converged;
-      out.z = all.z;
+      NlpData e = out.nlp->createData();
+      out.nlp->evaluate(all.z, false, e);
+      // Keep the all-rows polish only where its defects stay met (it trades them against the rows).
+      double eq = 0.0;
+      const Eigen::VectorXd lo = out.nlp->constraintLower(), hi = out.nlp->constraintUpper();
+      for (int i = 0; i < lo.size(); ++i)
+        if (lo(i) == hi(i)) eq = std::max(eq, std::abs(e.constraints(i) - lo(i)));
+      if (eq <= kPolishTolerance) out.z = all.z;
     }
   } catch (const std::exception& e) {
     out.detail = e.what();
@@ -132,18 +142,24 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   return out;
 }
 
-/// The refinement phase: polishOnGrid on `factor` times the solve's steps, reported as a stage.
-std::optional<Polished> refinePhase(PlanContext& c, const PhaseResult& solved, int factor) {
+/// The refinement phase: polishOnGrid on `factor` times the solve's steps, accepted when its
+/// defects and terminal rows are met and the verifier passes it on that grid; reported as a stage.
+std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& c, const PhaseResult& solved,
+                                                                   int factor) {
   const auto t0 = Clock::now();
   Polished p = polishOnGrid(c, solved, solved.nlp->stepsPerInterval() * factor);
+  std::optional<VerificationReport> v;
+  if (p.equalities) v = verifyPlan(c.model, c.scenario, p.nlp->schedule(p.z), p.nlp->totalSteps(), c.options.tolerances);
+  const bool ok = v && v->ok();
   std::ostringstream st;
   st << "violation " << p.polish.initial_violation << " -> " << p.polish.final_violation << " in "
-     << p.polish.iterations << " Gauss-Newton steps" << (p.detail.empty() ? "" : "; " + p.detail);
-  c.result.stages.push_back({"refine", p.polish.converged ? "REFINED" : "REFINE_FAILED", st.str(), p.nlp->nodes(),
+     << p.polish.iterations << " Gauss-Newton steps; " << (v ? v->summary() : "defects not met")
+     << (p.detail.empty() ? "" : "; " + p.detail);
+  c.result.stages.push_back({"refine", ok ? "REFINED" : "REFINE_FAILED", st.str(), p.nlp->nodes(),
                              p.nlp->totalSteps(), p.polish.iterations, p.nlp->finalTime(p.z),
                              p.polish.final_violation, secondsSince(t0)});
-  if (!p.polish.converged) return std::nullopt;
-  return p;
+  if (!ok) return std::nullopt;
+  return std::make_pair(std::move(p), std::move(*v));
 }
 
 PlanStatus statusOf(SolverStatus s) {
@@ -162,7 +178,8 @@ PlanStatus statusOf(SolverStatus s) {
 }
 
 /// Records the plan of transcription `nlp` at z, then verifies it on the model.
-void recordPlan(PlanContext& c, const MultipleShooting& nlp, const Eigen::VectorXd& z, double kkt_residual) {
+void recordPlan(PlanContext& c, const MultipleShooting& nlp, const Eigen::VectorXd& z, double kkt_residual,
+                std::optional<VerificationReport> verified = std::nullopt) {
   PlanResult& r = c.result;
   r.schedule = nlp.schedule(z);
   r.final_time_s = nlp.finalTime(z);
@@ -172,7 +189,8 @@ void recordPlan(PlanContext& c, const MultipleShooting& nlp, const Eigen::Vector
   r.steps = nlp.totalSteps();
   r.kkt_residual = kkt_residual;
   r.first_order_optimal = kkt_residual <= kKktTolerance;
-  r.verification = verifyPlan(c.model, c.scenario, r.schedule, r.steps, c.options.tolerances);
+  r.verification = verified ? std::move(*verified)
+                            : verifyPlan(c.model, c.scenario, r.schedule, r.steps, c.options.tolerances);
   r.trajectory = r.verification.trajectory;
 }
 
@@ -196,15 +214,48 @@ const char* toString(PlanStatus s) {
   return "UNKNOWN";
 }
 
+namespace {
+constexpr int kMinNodes = 3, kMaxNodes = 401;
+constexpr int kMaxSteps = 100000;
+constexpr int kMinRefine = 1, kMaxRefine = 64;
+constexpr double kMaxSolveTimeS = 3600.0;
+
+std::string outside(const std::string& range, const std::string& got) {
+  return "must be in " + range + " (got " + got + ")";
+}
+}  // namespace
+
+std::string checkNodes(int nodes) {
+  if (nodes >= kMinNodes && nodes <= kMaxNodes) return "";
+  return outside("[" + std::to_string(kMinNodes) + ", " + std::to_string(kMaxNodes) + "]", std::to_string(nodes));
+}
+
+std::string checkSteps(int steps, int nodes) {
+  if (steps >= nodes - 1 && steps <= kMaxSteps) return "";
+  return outside("[nodes - 1, " + std::to_string(kMaxSteps) + "] with nodes = " + std::to_string(nodes),
+                 std::to_string(steps));
+}
+
+std::string checkRefine(int refine) {
+  if (refine >= kMinRefine && refine <= kMaxRefine) return "";
+  return outside("[" + std::to_string(kMinRefine) + ", " + std::to_string(kMaxRefine) + "]", std::to_string(refine));
+}
+
+std::string checkMaxSolveTime(double seconds) {
+  if (std::isfinite(seconds) && seconds > 0.0 && seconds <= kMaxSolveTimeS) return "";
+  std::ostringstream got;
+  got << seconds;
+  return outside("(0, " + std::to_string(static_cast<int>(kMaxSolveTimeS)) + "] s", got.str());
+}
+
 void validate(const PlanOptions& o) {
-  auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (o.nodes < 3 || o.nodes > 401) fail("nodes must be in [3, 401] (got " + std::to_string(o.nodes) + ")");
-  if (o.min_total_steps < o.nodes - 1 || o.min_total_steps > 100000)
-    fail("steps must be in [nodes - 1, 100000] (got " + std::to_string(o.min_total_steps) + ")");
-  if (o.refine_steps_factor < 1 || o.refine_steps_factor > 64)
-    fail("refine must be in [1, 64] (got " + std::to_string(o.refine_steps_factor) + ")");
-  if (!std::isfinite(o.max_time_s) || !(o.max_time_s > 0.0) || o.max_time_s > 3600.0)
-    fail("max_solve_time must be in (0, 3600] s");
+  const auto require = [](const std::string& why, const char* field) {
+    if (!why.empty()) throw std::invalid_argument(std::string(field) + " " + why);
+  };
+  require(checkNodes(o.nodes), "nodes");
+  require(checkSteps(o.min_total_steps, o.nodes), "steps");
+  require(checkRefine(o.refine_steps_factor), "refine");
+  require(checkMaxSolveTime(o.max_time_s), "max_solve_time");
 }
 
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
@@ -240,7 +291,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     // A cold Ipopt start first converges on a grid a fifth as fine (each iteration a fifth of the
     // cost), then the requested grid starts from that point and its multipliers.
     std::optional<PhaseResult> coarse;
-    const int spi_coarse = std::max(2, spi / kCoarseDivisor);
+    const int spi_coarse = std::max(kCoarseMinSteps, spi / kCoarseDivisor);
     if (opt.backend == SolverBackend::kIpopt && !opt.warm_start && spi_coarse < spi) {
       coarse = solvePhase(c, *solver, "coarse", spi_coarse, start, nullptr);
       const SolverStatus s = coarse->solver.status;
@@ -265,7 +316,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     bool recorded = false;
     if (sr.converged() && opt.refine_steps_factor > 1) {
       if (auto fine = refinePhase(c, solved, opt.refine_steps_factor)) {
-        recordPlan(c, *fine->nlp, fine->z, kkt);
+        recordPlan(c, *fine->first.nlp, fine->first.z, kkt, std::move(fine->second));
         recorded = true;
       }
     }

@@ -369,7 +369,7 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
 
 LocalRow MultipleShooting::localLagrangianGradient(int s, const LocalVector& w, const Eigen::VectorXd& lambda,
                                                    IntervalRollout& ro) const {
-  const int S = seg_steps_;
+  const int S = seg_steps_, nc = static_cast<int>(row_constraints_.size());
   const State x0 = w.head<kStateDim>().cwiseProduct(scales_.state);
   const Control ua = w.segment<kControlDim>(kLocalControlA).cwiseProduct(scales_.control);
   const Control ub = w.segment<kControlDim>(kLocalControlB).cwiseProduct(scales_.control);
@@ -380,7 +380,7 @@ LocalRow MultipleShooting::localLagrangianGradient(int s, const LocalVector& w, 
   for (int a = 0; a < kStateDim; ++a) g += (lambda(kStateDim * s + a) / scales_.state(a)) * ro.S[S].row(a);
   const std::vector<PathConstraint>& pcs = constraints_.constraints();
   const Eigen::Matrix<double, 1, kControlDim> cs = scales_.control.transpose();
-  int r = row_path_ + s * (S - 1) * static_cast<int>(row_constraints_.size());
+  int r = row_path_ + s * (S - 1) * nc;
   for (int j = 1; j < S; ++j) {
     const double f = gr.fraction(j);
     for (int ci : row_constraints_) {

@@ -1,0 +1,331 @@
+// The NLP layer and the planner's pieces, fast: the transcription's declared sparsity and its
+// derivatives against finite differences, the Hessian against differences of the gradient, the
+// constraint set the verifier shares, the polish, the optimality check, both backends on a known
+// problem, and one small plan per backend.
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "ascent_planner/dynamics/numdiff.h"
+#include "ascent_planner/nlp/feasibility_polish.h"
+#include "ascent_planner/nlp/ipopt_solver.h"
+#include "ascent_planner/nlp/optimality_check.h"
+#include "ascent_planner/nlp/slsqp_solver.h"
+#include "ascent_planner/planner/ascent_planner.h"
+#include "ascent_planner/planner/initial_guess.h"
+#include "ascent_planner/problem/path_constraints.h"
+#include "ascent_planner/transcription/multiple_shooting.h"
+#include "test_helpers.h"
+
+using namespace ascent_planner;
+
+namespace {
+
+Eigen::MatrixXd dense(const NlpProblem& p, const NlpData& d) { return Eigen::MatrixXd(jacobianMatrix(p, d)); }
+
+/// A transcription of a scenario at a perturbed guess, for derivative checks.
+struct Fixture {
+  Scenario scenario;
+  AirshipDynamics model;
+  MultipleShooting nlp;
+  Eigen::VectorXd z;
+  Fixture(const std::string& name, const TranscriptionOptions& to, double tf, unsigned seed)
+      : scenario(test::scenarios().get(name)),
+        model(test::modelFor(scenario).forOptimization()),
+        nlp(model, scenario, to) {
+    const InitialGuess g = guidanceGuess(model, scenario);
+    z = nlp.encode(g.controls, tf, &g.flown);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> U(-0.02, 0.02);
+    const Eigen::VectorXd lo = nlp.variableLower(), hi = nlp.variableUpper();
+    for (int i = 0; i < z.size(); ++i) z(i) = std::clamp(z(i) + U(rng), lo(i) + 1e-6, hi(i) - 1e-6);
+  }
+};
+
+struct DerivativeCase {
+  std::string scenario;
+  int steps_per_segment;  ///< 0: a segment per control interval
+  PathRows rows;
+};
+
+class TranscriptionDerivatives : public ::testing::TestWithParam<DerivativeCase> {};
+
+// Every entry of a dense central-difference Jacobian lies inside the declared pattern, and the
+// analytic values match it; the objective gradient too.
+TEST_P(TranscriptionDerivatives, JacobianInsideThePatternAndMatchingFiniteDifferences) {
+  TranscriptionOptions to;
+  to.nodes = 6;
+  to.steps_per_interval = 4;
+  to.steps_per_segment = GetParam().steps_per_segment;
+  to.path_rows = GetParam().rows;
+  Fixture f(GetParam().scenario, to, 3000.0, 3);
+  NlpData d = f.nlp.createData();
+  f.nlp.evaluate(f.z, true, d);
+  const Eigen::MatrixXd J = dense(f.nlp, d);
+  auto all = [&](const Eigen::VectorXd& zz) -> Eigen::VectorXd {
+    NlpData e = f.nlp.createData();
+    f.nlp.evaluate(zz, false, e);
+    Eigen::VectorXd v(1 + e.constraints.size());
+    v << e.objective, e.constraints;
+    return v;
+  };
+  const Eigen::MatrixXd fd = finiteDifferenceJacobian(all, f.z, 1e-7);
+  Eigen::MatrixXd pattern = Eigen::MatrixXd::Zero(J.rows(), J.cols());
+  for (int k = 0; k < f.nlp.jacobianPattern().nnz(); ++k)
+    pattern(f.nlp.jacobianPattern().rows[k], f.nlp.jacobianPattern().cols[k]) = 1.0;
+  for (int r = 0; r < J.rows(); ++r) {
+    const double scale = std::max(fd.row(r + 1).cwiseAbs().maxCoeff(), 1e-6);
+    for (int c = 0; c < J.cols(); ++c) {
+      if (pattern(r, c) == 0.0)
+        ASSERT_LE(std::abs(fd(r + 1, c)), 1e-8 * scale) << "row " << r << " col " << c << " outside the pattern";
+      ASSERT_NEAR(J(r, c), fd(r + 1, c), 2e-4 * scale) << "row " << r << " col " << c;
+    }
+  }
+  const double gs = std::max(d.gradient.cwiseAbs().maxCoeff(), 1e-6);
+  for (int c = 0; c < J.cols(); ++c) EXPECT_NEAR(d.gradient(c), fd(0, c), 1e-6 * gs) << "gradient " << c;
+}
+
+// The Hessian of sigma f + lambda^T c equals central differences of that Lagrangian's exact
+// gradient (random multipliers), entry by entry over its lower-triangular pattern.
+TEST_P(TranscriptionDerivatives, HessianMatchesDifferencesOfTheGradient) {
+  if (GetParam().rows != PathRows::kEveryStep) GTEST_SKIP() << "the envelope rows have no Hessian";
+  TranscriptionOptions to;
+  to.nodes = 5;
+  to.steps_per_interval = 4;
+  to.steps_per_segment = GetParam().steps_per_segment;
+  Fixture f(GetParam().scenario, to, 3000.0, 5);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Eigen::VectorXd lambda(f.nlp.numConstraints());
+  for (int i = 0; i < lambda.size(); ++i) lambda(i) = U(rng);
+  const double sigma = 0.7;
+  auto lagrangianGradient = [&](const Eigen::VectorXd& zz) -> Eigen::VectorXd {
+    NlpData e = f.nlp.createData();
+    f.nlp.evaluate(zz, true, e);
+    return sigma * e.gradient + jacobianMatrix(f.nlp, e).transpose() * lambda;
+  };
+  const Eigen::MatrixXd fd = finiteDifferenceJacobian(lagrangianGradient, f.z, 1e-5);
+  Eigen::VectorXd values;
+  f.nlp.hessian(f.z, sigma, lambda, values);
+  const SparsityPattern& hp = f.nlp.hessianPattern();
+  ASSERT_EQ(values.size(), hp.nnz());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(f.nlp.numVariables(), f.nlp.numVariables());
+  for (int k = 0; k < hp.nnz(); ++k) {
+    ASSERT_GE(hp.rows[k], hp.cols[k]) << "the pattern is the lower triangle";
+    H(hp.rows[k], hp.cols[k]) += values(k);
+  }
+  const Eigen::MatrixXd sym = 0.5 * (fd + fd.transpose());
+  const double scale = std::max(sym.cwiseAbs().maxCoeff(), 1e-9);
+  for (int r = 0; r < H.rows(); ++r)
+    for (int c = 0; c <= r; ++c) EXPECT_NEAR(H(r, c), sym(r, c), 2e-3 * scale) << "entry " << r << ", " << c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionDerivatives,
+                         ::testing::Values(DerivativeCase{"case1", 0, PathRows::kEveryStep},
+                                           DerivativeCase{"case2", 0, PathRows::kEveryStep},
+                                           DerivativeCase{"case4", 2, PathRows::kEveryStep},
+                                           DerivativeCase{"case2_power", 1, PathRows::kEveryStep},
+                                           DerivativeCase{"case1_free_gamma", 0, PathRows::kEveryStep},
+                                           DerivativeCase{"case2", 0, PathRows::kIntervalEnvelope}));
+
+// The transcription's rows are the constraint set's at every step: the state bounds as variable
+// bounds on the nodes, the rest as rows, each kept its margin inside on the optimization's grid.
+TEST(Transcription, EveryStepRowsAndNodeBoundsAreTheConstraintSet) {
+  const Scenario& sc = test::scenarios().get("case2");
+  const AirshipDynamics m = test::modelFor(sc);
+  TranscriptionOptions to;
+  to.nodes = 4;
+  to.steps_per_interval = 5;
+  const MultipleShooting nlp(m, sc, to);
+  const PathConstraintSet set(sc, m);
+  const int nc = static_cast<int>(set.constraints().size());
+  // defects 6 x 3, terminal 5, 4 intermediate steps x nc per interval, the climb rate at 3 nodes
+  EXPECT_EQ(nlp.numConstraints(), 18 + 5 + 3 * 4 * nc + 3);
+  const Eigen::VectorXd zl = nlp.variableLower(), zu = nlp.variableUpper();
+  const int x1 = 3 * 4 + 1;  // the first node state
+  EXPECT_NEAR(zl(x1 + kAltitude) * 1e4, sc.bounds.altitude_min_m + 0.5, 1e-9);
+  EXPECT_NEAR(zu(x1 + kAltitude) * 1e4, sc.bounds.altitude_max_m - 0.5, 1e-9);
+  EXPECT_NEAR(zu(x1 + kGamma) * 0.1, sc.bounds.gamma_max_rad - 5e-5, 1e-12);
+  TranscriptionOptions exact = to;
+  exact.margins = false;
+  EXPECT_NEAR(MultipleShooting(m, sc, exact).variableUpper()(x1 + kGamma) * 0.1, sc.bounds.gamma_max_rad, 1e-12);
+}
+
+TEST(PathConstraints, TheCeilingIsAboveSeaLevelAndTheNamesAreTheVerifiers) {
+  Scenario sc = test::scenarios().get("case1");
+  FlightEnvironment env;
+  env.site_elevation_m = 1300.0;
+  const AirshipDynamics m(test::defaultConfig().model, env);
+  const PathConstraintSet set(sc, m);
+  const PathConstraint& h = set.constraints().front();
+  EXPECT_EQ(h.quantity, PathQuantity::kAltitude);
+  EXPECT_DOUBLE_EQ(h.upper, 24000.0 - 1300.0);
+  const char* name = "";
+  EXPECT_GT(violation(h, 23000.0, &name), 0.0);
+  EXPECT_STREQ(name, "altitude_max");
+  EXPECT_LT(violation(h, 22000.0, &name), 0.0);
+  EXPECT_GT(violation(h, -1.0, &name), 0.0);
+  EXPECT_STREQ(name, "altitude_min");
+  // The verifier reports by those names.
+  const ControlSchedule level({0.0, 60.0}, {Control(1.0, 0.05, 0.0), Control(1.0, 0.05, 0.0)});
+  sc.boundary.initial(kAltitude) = 23000.0;  // 300 m above the ceiling over this site
+  const VerificationReport v = verifyPlan(m, sc, level, 6);
+  EXPECT_FALSE(v.path_ok);
+  EXPECT_EQ(v.worst_constraint, "altitude_max");
+}
+
+/// min (z0 - 1)^2 + (z1 - 2)^2 s.t. z0 + z1 = 2, z0 - z1 <= 1, z in [-5, 5]^2: the solution is
+/// (0.5, 1.5) with the equality active and the inequality not.
+struct Toy : NlpProblem {
+  std::vector<NlpBlock> vb{{"z", 0, 2}}, cb{{"eq", 0, 1}, {"in", 1, 1}};
+  SparsityPattern pat, hess;
+  bool throw_at_eval = false;
+  Toy() {
+    pat.add(0, 0), pat.add(0, 1), pat.add(1, 0), pat.add(1, 1);
+    hess.add(0, 0), hess.add(1, 1);
+  }
+  int numVariables() const override { return 2; }
+  int numConstraints() const override { return 2; }
+  const std::vector<NlpBlock>& variableBlocks() const override { return vb; }
+  const std::vector<NlpBlock>& constraintBlocks() const override { return cb; }
+  Eigen::VectorXd variableLower() const override { return Eigen::Vector2d(-5, -5); }
+  Eigen::VectorXd variableUpper() const override { return Eigen::Vector2d(5, 5); }
+  Eigen::VectorXd constraintLower() const override {
+    return Eigen::Vector2d(2, -std::numeric_limits<double>::infinity());
+  }
+  Eigen::VectorXd constraintUpper() const override { return Eigen::Vector2d(2, 1); }
+  const SparsityPattern& jacobianPattern() const override { return pat; }
+  bool hasHessian() const override { return true; }
+  const SparsityPattern& hessianPattern() const override { return hess; }
+  void evaluate(const Eigen::VectorXd& z, bool deriv, NlpData& d) override {
+    if (throw_at_eval) throw std::runtime_error("cannot evaluate here");
+    d.objective = std::pow(z(0) - 1, 2) + std::pow(z(1) - 2, 2);
+    d.constraints << z(0) + z(1), z(0) - z(1);
+    d.has_derivatives = deriv;
+    if (deriv) {
+      d.gradient << 2 * (z(0) - 1), 2 * (z(1) - 2);
+      d.jacobian << 1, 1, 1, -1;
+    }
+  }
+  void hessian(const Eigen::VectorXd&, double sigma, const Eigen::VectorXd&, Eigen::VectorXd& v) override {
+    v = Eigen::Vector2d(2 * sigma, 2 * sigma);
+  }
+};
+
+TEST(Backends, BothSolveAKnownProblemAndIpoptReturnsItsMultipliers) {
+  for (SolverBackend b : {SolverBackend::kIpopt, SolverBackend::kSlsqp}) {
+    Toy toy;
+    const SolverResult r = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), SolverOptions());
+    EXPECT_EQ(r.status, SolverStatus::kConverged) << toString(b) << ": " << r.detail;
+    EXPECT_NEAR(r.z(0), 0.5, 1e-6) << toString(b);
+    EXPECT_NEAR(r.z(1), 1.5, 1e-6) << toString(b);
+    const OptimalityReport kkt = checkOptimality(toy, r.z, &r);
+    EXPECT_LT(kkt.stationarity, 1e-6) << toString(b);
+    EXPECT_EQ(kkt.backend_multipliers, b == SolverBackend::kIpopt);
+  }
+  // Away from the solution the residual is not small.
+  Toy toy;
+  EXPECT_GT(checkOptimality(toy, Eigen::Vector2d(1.0, 1.0)).stationarity, 0.1);
+}
+
+TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
+  for (SolverBackend b : {SolverBackend::kIpopt, SolverBackend::kSlsqp}) {
+    Toy toy;
+    SolverOptions o;
+    o.max_iterations = 1;
+    EXPECT_EQ(makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), o).status, SolverStatus::kIterationLimit)
+        << toString(b);
+    SolverOptions c;
+    c.on_iteration = [](const IterationInfo&) { return false; };
+    EXPECT_EQ(makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), c).status, SolverStatus::kCancelled) << toString(b);
+    toy.throw_at_eval = true;
+    const SolverResult e = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), SolverOptions());
+    EXPECT_TRUE(e.status == SolverStatus::kEvaluationError || e.status == SolverStatus::kInvalidProblem)
+        << toString(b) << ": " << toString(e.status) << " " << e.detail;
+    EXPECT_FALSE(e.converged());
+  }
+  EXPECT_EQ(parseSolverBackend("ipopt"), SolverBackend::kIpopt);
+  EXPECT_THROW(parseSolverBackend("cplex"), std::invalid_argument);
+}
+
+TEST(FeasibilityPolish, RestoresTheEqualityAndKeepsTheBox) {
+  Toy toy;
+  const PolishResult r = polishFeasibility(toy, Eigen::Vector2d(4.9, 0.0), 1e-12);
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.z(0) + r.z(1), 2.0, 1e-12);
+  EXPECT_LE(r.z(0) - r.z(1), 1.0 + 1e-12);  // the violated inequality pinned to its bound
+  EXPECT_LE(r.z(0), 5.0);
+  // Equalities only: the inequality is left as it is.
+  const PolishResult e = polishFeasibility(toy, Eigen::Vector2d(4.9, 0.0), 1e-12, PolishRows::kEqualities);
+  EXPECT_NEAR(e.z(0) + e.z(1), 2.0, 1e-12);
+  EXPECT_GT(e.z(0) - e.z(1), 1.0);
+}
+
+TEST(GuidanceGuess, FliesToTheStationAtTheArrivalHeading) {
+  for (const char* name : {"case1", "case2"}) {
+    const Scenario& sc = test::scenarios().get(name);
+    const InitialGuess g = guidanceGuess(test::modelFor(sc), sc);
+    const State& x = g.flown.states.back();
+    EXPECT_LT(std::hypot(x(kNorth), x(kEast)), 10000.0) << name;
+    EXPECT_NEAR(x(kAltitude), 20000.0, 50.0) << name;
+    EXPECT_LT(std::abs(wrapToPi(x(kHeading) - sc.boundary.target_heading_rad)), deg2rad(45.0)) << name;
+    EXPECT_DOUBLE_EQ(g.controls.endTime(), g.final_time_s);
+  }
+}
+
+TEST(Replanning, TheShiftedWarmStartStartsAtTheReportedState) {
+  PlanResult p;
+  p.schedule = ControlSchedule({0.0, 100.0, 200.0}, {Control(1, 0, 0), Control(0.5, 0.1, 0), Control(0, 0, 0)});
+  for (int k = 0; k <= 4; ++k) {
+    p.trajectory.time_s.push_back(50.0 * k);
+    State x = State::Zero();
+    x(kNorth) = 100.0 * k;
+    p.trajectory.states.push_back(x);
+    p.trajectory.controls.push_back(p.schedule.at(50.0 * k));
+  }
+  State from = State::Zero();
+  from(kNorth) = 205.0;
+  const std::optional<WarmStart> w = shiftedWarmStart(p, from);
+  ASSERT_TRUE(w);
+  EXPECT_DOUBLE_EQ(w->controls.startTime(), 0.0);
+  EXPECT_DOUBLE_EQ(w->controls.endTime(), 100.0);
+  EXPECT_TRUE(w->controls.controls().front().isApprox(Control(0.5, 0.1, 0)));
+  EXPECT_TRUE(w->states.states.front().isApprox(from));
+  EXPECT_DOUBLE_EQ(w->states.time_s.front(), 0.0);
+}
+
+// One small plan per backend, end to end: case 1 on a coarse integration grid is verified (Ipopt
+// on every-step rows, SLSQP on interval envelopes).
+TEST(Planner, OneSmallPlanPerBackendIsVerified) {
+  const Scenario& sc = test::scenarios().get("case1");
+  const AirshipDynamics m = test::modelFor(sc);
+  for (SolverBackend b : {SolverBackend::kIpopt, SolverBackend::kSlsqp}) {
+    PlanOptions po = test::planOptions();
+    po.backend = b;
+    po.nodes = b == SolverBackend::kIpopt ? 41 : 11;
+    po.min_total_steps = b == SolverBackend::kIpopt ? 200 : 100;
+    po.refine_steps_factor = 1;
+    po.max_time_s = 60.0;
+    const PlanResult r = planAscent(m, sc, po);
+    EXPECT_TRUE(r.success) << toString(b) << ": " << r.message;
+    EXPECT_TRUE(r.verification.ok()) << r.verification.summary();
+    EXPECT_EQ(r.steps, po.min_total_steps);
+    EXPECT_EQ(r.backend, b);
+    EXPECT_GT(r.final_time_s, 3.5 * 3600.0);
+  }
+}
+
+TEST(Planner, BadOptionsAreAnInvalidRequestNamingTheField) {
+  const Scenario& sc = test::scenarios().get("case1");
+  PlanOptions po = test::planOptions();
+  po.nodes = 0;
+  const PlanResult r = planAscent(test::modelFor(sc), sc, po);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidRequest);
+  EXPECT_NE(r.message.find("nodes"), std::string::npos) << r.message;
+}
+
+}  // namespace
