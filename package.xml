@@ -29,6 +29,7 @@
   <depend>tf2_ros</depend>
   <depend>eigen</depend>
   <depend>nlopt</depend>
+  <depend>coinor-libipopt-dev</depend>
   <depend>yaml-cpp</depend>
   <build_depend>message_generation</build_depend>
   <build_depend>nlohmann-json-dev</build_depend>

@@ -12,7 +12,7 @@ ASCENT_PACKAGES=(
   python3-std-msgs python3-std-srvs python3-geometry-msgs python3-nav-msgs python3-visualization-msgs
   libroslib-dev libactionlib-dev libtrajectory-msgs-dev libdiagnostic-updater-dev libtf2-ros-dev
   python3-actionlib python3-trajectory-msgs python3-diagnostic-msgs python3-tf2-ros
-  libnlopt-cxx-dev libeigen3-dev googletest libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libnlopt-cxx-dev coinor-libipopt-dev pkg-config libeigen3-dev googletest libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   python3-yaml python3-numpy python3-matplotlib clang-format clang libclang-rt-14-dev
 )
 

@@ -5,8 +5,8 @@
 #include <Eigen/Dense>
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
-#include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/dynamics/control_schedule.h"
+#include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/dynamics/rk4_integrator.h"
 #include "ascent_planner/dynamics/simulation.h"
 #include "test_helpers.h"

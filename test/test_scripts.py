@@ -98,6 +98,27 @@ class CommandLine(unittest.TestCase):
             self.assertIn("planner.yaml: refine: must be a number", r.stderr)
 
 
+class PlanningCommands(unittest.TestCase):
+    def test_solve_rejects_an_unknown_backend_and_a_flag_it_does_not_have(self):
+        for args, why in ((["--solver", "cplex"], "--solver"), (["--sharpness", "200"], "--sharpness"),
+                          (["--hessian", "bfgs"], "--hessian"), (["--nodes", "2"], "nodes")):
+            r = run("solve", "--scenario", "case1", "--quiet", *args)
+            self.assertNotEqual(r.returncode, 0, args)
+            self.assertIn(why, r.stdout + r.stderr, args)
+
+    def test_sweep_prints_its_summary_and_writes_one_row_per_request(self):
+        with tempfile.TemporaryDirectory() as d:
+            csv = os.path.join(d, "sweep.csv")
+            r = run("sweep", "--count", "2", "--nodes", "41", "--steps", "200", "--refine", "1", "--csv", csv)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertRegex(r.stdout, r"\| all \| [0-9]+ \| [0-9]+ \|")
+            self.assertIn("station_calm", r.stdout)
+            with open(csv) as f:
+                rows = f.read().splitlines()
+            self.assertTrue(rows[0].startswith("name,category,wind,eta,"))
+            self.assertGreaterEqual(len(rows), 3)
+
+
 class PlotAscent(unittest.TestCase):
     @classmethod
     def setUpClass(cls):

@@ -307,7 +307,9 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
       for (int k = 0; k < repeat; ++k) {  // cold start every time
         row.r = planAscent(model, sc, po);
         row.times.push_back(row.r.solve_time_s);
-        if (!s.quiet) std::cerr << "[bench] " << name << " " << toString(b) << " run " << k + 1 << ": " << row.r.solve_time_s << " s, " << toString(row.r.status) << "\n";
+        if (!s.quiet)
+          std::cerr << "[bench] " << name << " " << toString(b) << " run " << k + 1 << ": " << row.r.solve_time_s
+                    << " s, " << toString(row.r.status) << "\n";
       }
       if (std::string(name) == "case2" && row.r.success) case2_energy[b] = row.r.energy;
       rows.push_back(std::move(row));
@@ -320,15 +322,18 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
       "wall min (s) | wall max (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (Row& row : rows) {
     std::sort(row.times.begin(), row.times.end());
-    const double med = row.times[row.times.size() / 2], e2 = case2_energy.count(row.backend) ? case2_energy[row.backend] : 0.0;
+    const double med = row.times[row.times.size() / 2],
+                 e2 = case2_energy.count(row.backend) ? case2_energy[row.backend] : 0.0;
     char energy[32] = "-";
     if (e2 > 0.0 && row.r.success) std::snprintf(energy, sizeof energy, "%.3f", row.r.energy / e2);
-    std::printf("| %s | %s | %s | %.3f | %s | %.1e | %d | %.3f | %.3f | %.3f |\n", row.name.c_str(), toString(row.backend),
-                row.r.success ? "yes" : toString(row.r.status), row.r.final_time_s / 3600.0, energy, row.r.kkt_residual,
-                row.r.iterations, med, row.times.front(), row.times.back());
+    std::printf("| %s | %s | %s | %.3f | %s | %.1e | %d | %.3f | %.3f | %.3f |\n", row.name.c_str(),
+                toString(row.backend), row.r.success ? "yes" : toString(row.r.status), row.r.final_time_s / 3600.0,
+                energy, row.r.kkt_residual, row.r.iterations, med, row.times.front(), row.times.back());
   }
-  std::printf("\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, refine %d, %s Hessian, %d run(s) per case\n",
-              ru.ru_maxrss / 1024.0, s.nodes, s.steps, s.refine, s.hessian.c_str(), repeat);
+  std::printf(
+      "\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, refine %d, %s Hessian, %d run(s) "
+      "per case\n",
+      ru.ru_maxrss / 1024.0, s.nodes, s.steps, s.refine, s.hessian.c_str(), repeat);
   return 0;
 }
 
@@ -409,8 +414,10 @@ int main(int argc, char** argv) {
       "sweep", "plan a generated set of requests (stations, headings, weights, winds, replans, soundings); Markdown");
   addCommon(sweep, sweep_o);
   addSolveOptions(sweep, sweep_s, {"ipopt", "slsqp"});
-  sweep->add_option("--count", sweep_w.count, "cold-start requests (default 60; 3 mid-flight replans are added for "
-                                              "each of the first 4 verified jet-stream plans)")
+  sweep
+      ->add_option("--count", sweep_w.count,
+                   "cold-start requests (default 60; 3 mid-flight replans are added for "
+                   "each of the first 4 verified jet-stream plans)")
       ->check(CLI::Range(1, 100000));
   sweep->add_option("--seed", sweep_w.seed, "seed of the generated requests (default 1)");
   sweep->add_option("--sounding", sweep_w.soundings, "also plan cases 2-4 and 4 generated stations in this sounding")

@@ -136,8 +136,8 @@ int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const Pl
   char buf[256];
   for (const auto& [key, t] : by) {
     std::snprintf(buf, sizeof buf, "| %s | %d | %d | %.0f %% | %d | %.3f | %.3f | %.3f |\n", key.c_str(), t.n, t.ok,
-                  100.0 * t.ok / std::max(t.n, 1), t.false_success, percentile(t.times, 0.5),
-                  percentile(t.times, 0.9), percentile(t.times, 1.0));
+                  100.0 * t.ok / std::max(t.n, 1), t.false_success, percentile(t.times, 0.5), percentile(t.times, 0.9),
+                  percentile(t.times, 1.0));
     out << buf;
   }
   out << "\nsolver " << toString(options.backend) << ", " << options.nodes << " nodes, >= " << options.min_total_steps

@@ -12,8 +12,8 @@
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "ascent_planner/io/planner_defaults.h"
 #include "ascent_planner/environment/tabulated_wind.h"
+#include "ascent_planner/io/planner_defaults.h"
 #include "ascent_planner/ros/ros_conversions.h"
 
 namespace ascent_planner {
@@ -314,8 +314,8 @@ PlannerNode::Outcome PlannerNode::solve(const Job& job, const Progress& progress
   o.result = std::make_shared<PlanResult>(planAscent(*job.model, job.scenario, po));
   const PlanResult& r = *o.result;
   ROS_INFO_STREAM_NAMED("plan", "plan_ascent: " << ros_conversions::statusName(ros_conversions::planStatus(r)) << " ("
-                                                << toString(r.solver_status) << ") t_f = " << r.final_time_s / 3600.0 << " h in "
-                                                << r.solve_time_s << " s: " << r.message);
+                                                << toString(r.solver_status) << ") t_f = " << r.final_time_s / 3600.0
+                                                << " h in " << r.solve_time_s << " s: " << r.message);
   return o;
 }
 

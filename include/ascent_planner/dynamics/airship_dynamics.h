@@ -111,7 +111,7 @@ class AirshipDynamics {
   /// Wind and atmosphere over altitude above sea level, and the site.
   const FlightEnvironment& environment() const { return environment_; }
 
- /// The thrust tables of a vehicle, shared by every copy: the model's, and (built on demand)
+  /// The thrust tables of a vehicle, shared by every copy: the model's, and (built on demand)
   /// the optimizer's extended one. Opaque outside airship_dynamics.cpp.
   struct ThrustTables;
 

@@ -71,8 +71,8 @@ struct SolverResult {
   double objective = 0.0;
   double max_violation = 0.0;  ///< of the returned point, scaled units
   SolverStatus status = SolverStatus::kNumericalFailure;
-  std::string detail;  ///< the backend's own words (e.g. Ipopt's return code), for messages only
-  int iterations = 0;  ///< major iterations
+  std::string detail;   ///< the backend's own words (e.g. Ipopt's return code), for messages only
+  int iterations = 0;   ///< major iterations
   int evaluations = 0;  ///< objective evaluations (incl. line search)
   double solve_time_s = 0.0;
   /// Multipliers of the constraint rows and of the variable bounds (z_l, z_u >= 0), when the

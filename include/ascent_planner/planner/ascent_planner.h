@@ -83,7 +83,7 @@ struct PlanResult {
   bool success = false;  ///< converged AND verified
   PlanStatus status = PlanStatus::kNotConverged;
   SolverStatus solver_status = SolverStatus::kNumericalFailure;  ///< of the main solve
-  std::string message;  ///< why, in words
+  std::string message;                                           ///< why, in words
   Scenario scenario;
   SolverBackend backend = SolverBackend::kIpopt;
   ControlSchedule schedule;  ///< node controls (physical units) at node times

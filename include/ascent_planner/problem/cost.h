@@ -14,13 +14,19 @@ inline double intervalEnergy(const Control& a, const Control& b, double dt) {
   return dt * (a.squaredNorm() + a.dot(b) + b.squaredNorm()) / 6.0;
 }
 /// Its gradients with respect to a and b (times dt; divide by dt for d/d(dt) use intervalEnergy/dt).
-inline Control intervalEnergyGradientA(const Control& a, const Control& b, double dt) { return dt * (2.0 * a + b) / 6.0; }
-inline Control intervalEnergyGradientB(const Control& a, const Control& b, double dt) { return dt * (a + 2.0 * b) / 6.0; }
+inline Control intervalEnergyGradientA(const Control& a, const Control& b, double dt) {
+  return dt * (2.0 * a + b) / 6.0;
+}
+inline Control intervalEnergyGradientB(const Control& a, const Control& b, double dt) {
+  return dt * (a + 2.0 * b) / 6.0;
+}
 
 /// The energy integral of a schedule (linear between its rows), s.
 double controlEnergy(const ControlSchedule& schedule);
 
 /// xi t_f + eta energy, s.
-inline double cost(const Scenario& s, double final_time_s, double energy) { return s.xi * final_time_s + s.eta * energy; }
+inline double cost(const Scenario& s, double final_time_s, double energy) {
+  return s.xi * final_time_s + s.eta * energy;
+}
 
 }  // namespace ascent_planner

@@ -49,8 +49,7 @@ struct IntervalRollout {
 
 /// Integrates the segment from x0 with step dt = t_f / (intervals * steps_per_interval) under
 /// u(f) = (1 - f) u_a + f u_b, filling `out`. Throws std::runtime_error on a non-finite state.
-void rolloutInterval(const AirshipDynamics& model, const State& x0, const Control& u_a, const Control& u_b,
-                     double dt, const SegmentGrid& grid, const VariableScales& scales, bool derivatives,
-                     IntervalRollout& out);
+void rolloutInterval(const AirshipDynamics& model, const State& x0, const Control& u_a, const Control& u_b, double dt,
+                     const SegmentGrid& grid, const VariableScales& scales, bool derivatives, IntervalRollout& out);
 
 }  // namespace ascent_planner

@@ -1,6 +1,5 @@
 #include "ascent_planner/dynamics/rk4_integrator.h"
 
-
 namespace ascent_planner {
 
 State rk4Step(const AirshipDynamics& model, const State& x, const Control& ua, const Control& um, const Control& ub,

@@ -65,13 +65,13 @@ ControlSchedule readControlScheduleCsv(const std::string& path) {
     const std::vector<std::string> fields = splitCsv(line);
     if (fields.size() != header.size())
       throw InputError(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(header.size()) +
-                           " fields, found " + std::to_string(fields.size()));
+                       " fields, found " + std::to_string(fields.size()));
     double v[4];
     for (int i = 0; i < 4; ++i) {
       const std::string& s = fields[col[names[i]]];
       if (!detail::parseNumber(s, v[i]))
-        throw InputError(path + ":" + std::to_string(line_no) + ": column '" + names[i] + "' is not a number: '" +
-                             s + "'");
+        throw InputError(path + ":" + std::to_string(line_no) + ": column '" + names[i] + "' is not a number: '" + s +
+                         "'");
     }
     if (!times.empty() && !(v[0] > times.back()))
       throw InputError(path + ":" + std::to_string(line_no) + ": time_s must strictly increase");

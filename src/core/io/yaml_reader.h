@@ -24,7 +24,7 @@ class YamlMap {
 
   [[noreturn]] void fail(const std::string& what, const std::string& key = "") const {
     throw InputError(source_ + ": " + (key.empty() ? path_ : qualified(key)) +
-                      (path_.empty() && key.empty() ? "" : ": ") + what);
+                     (path_.empty() && key.empty() ? "" : ": ") + what);
   }
   std::string qualified(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 

@@ -184,8 +184,9 @@ class Adapter final : public Ipopt::TNLP {
         r.status = SolverStatus::kTimeLimit;
         break;
       case Ipopt::USER_REQUESTED_STOP:
-        r.status = cancelled_ ? SolverStatus::kCancelled : timed_out_ ? SolverStatus::kTimeLimit
-                                                                      : SolverStatus::kNumericalFailure;
+        r.status = cancelled_   ? SolverStatus::kCancelled
+                   : timed_out_ ? SolverStatus::kTimeLimit
+                                : SolverStatus::kNumericalFailure;
         break;
       case Ipopt::LOCAL_INFEASIBILITY:
         r.status = SolverStatus::kInfeasible;

@@ -174,8 +174,8 @@ SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     nlopt_add_equality_mconstraint(opt, static_cast<unsigned>(ctx.eq_rows.size()), constraintTrampoline<true>, &ctx,
                                    tol_e.data());
   if (!ctx.in_rows.empty())
-    nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(ctx.in_rows.size()), constraintTrampoline<false>,
-                                     &ctx, tol_i.data());
+    nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(ctx.in_rows.size()), constraintTrampoline<false>, &ctx,
+                                     tol_i.data());
   nlopt_set_ftol_rel(opt, options.optimality_tolerance);
   nlopt_set_xtol_rel(opt, options.optimality_tolerance);
   nlopt_set_maxeval(opt, options.max_iterations);
@@ -209,7 +209,8 @@ SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     case NLOPT_FTOL_REACHED:
     case NLOPT_XTOL_REACHED:
     case NLOPT_STOPVAL_REACHED:
-      out.status = out.max_violation <= kAcceptableViolation ? SolverStatus::kConverged : SolverStatus::kNumericalFailure;
+      out.status =
+          out.max_violation <= kAcceptableViolation ? SolverStatus::kConverged : SolverStatus::kNumericalFailure;
       if (out.status != SolverStatus::kConverged) out.detail += " at an infeasible point";
       break;
     case NLOPT_MAXEVAL_REACHED:

@@ -25,6 +25,10 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 /// Scaled feasibility the refinement polishes to: 1e-9 is a micrometre of terminal position and
 /// 1e-10 rad of gamma in a defect, far inside the verifier's 0.1 m / 0.1 deg / 1e-6.
 constexpr double kPolishTolerance = 1e-9;
+/// Iterations of one Ipopt stage at most: feasible requests of the sweep converge in well under
+/// (docs/BENCHMARKS.md); an infeasible one (an airspace the jet stream must leave) ends here, in a
+/// few seconds, with the constraints that could not be met named.
+constexpr int kMaxStageIterations = 400;
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
 constexpr double kKktTolerance = 1e-3;
 /// Steps per control interval of the coarse first solve: a fifth of the requested ones, but at
@@ -68,8 +72,8 @@ void report(PlanContext& c, const std::string& name, const MultipleShooting& nlp
 PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& name, int steps_per_interval,
                        const WarmStart& start, const PhaseResult* earlier) {
   PhaseResult out;
-  out.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario,
-                                               transcriptionOptions(c.options, steps_per_interval));
+  out.nlp =
+      std::make_unique<MultipleShooting>(c.optimizer, c.scenario, transcriptionOptions(c.options, steps_per_interval));
   Eigen::VectorXd z0 = out.nlp->encode(start.controls, start.controls.endTime(), &start.states);
   if (earlier) {  // start the finer grid on its own defects
     try {
@@ -80,6 +84,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   }
   SolverOptions so;
   so.max_time_s = std::max(0.05, c.remaining());
+  so.max_iterations = kMaxStageIterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
@@ -98,7 +103,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
 struct Polished {
   std::unique_ptr<MultipleShooting> nlp;
   Eigen::VectorXd z;
-  PolishResult polish;  ///< of the last polish run
+  PolishResult polish;      ///< of the last polish run
   bool equalities = false;  ///< the defects and terminal rows met the polish tolerance
   std::string detail;
 };
@@ -149,15 +154,15 @@ std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& 
   const auto t0 = Clock::now();
   Polished p = polishOnGrid(c, solved, solved.nlp->stepsPerInterval() * factor);
   std::optional<VerificationReport> v;
-  if (p.equalities) v = verifyPlan(c.model, c.scenario, p.nlp->schedule(p.z), p.nlp->totalSteps(), c.options.tolerances);
+  if (p.equalities)
+    v = verifyPlan(c.model, c.scenario, p.nlp->schedule(p.z), p.nlp->totalSteps(), c.options.tolerances);
   const bool ok = v && v->ok();
   std::ostringstream st;
   st << "violation " << p.polish.initial_violation << " -> " << p.polish.final_violation << " in "
      << p.polish.iterations << " Gauss-Newton steps; " << (v ? v->summary() : "defects not met")
      << (p.detail.empty() ? "" : "; " + p.detail);
-  c.result.stages.push_back({"refine", ok ? "REFINED" : "REFINE_FAILED", st.str(), p.nlp->nodes(),
-                             p.nlp->totalSteps(), p.polish.iterations, p.nlp->finalTime(p.z),
-                             p.polish.final_violation, secondsSince(t0)});
+  c.result.stages.push_back({"refine", ok ? "REFINED" : "REFINE_FAILED", st.str(), p.nlp->nodes(), p.nlp->totalSteps(),
+                             p.polish.iterations, p.nlp->finalTime(p.z), p.polish.final_violation, secondsSince(t0)});
   if (!ok) return std::nullopt;
   return std::make_pair(std::move(p), std::move(*v));
 }
@@ -189,8 +194,8 @@ void recordPlan(PlanContext& c, const MultipleShooting& nlp, const Eigen::Vector
   r.steps = nlp.totalSteps();
   r.kkt_residual = kkt_residual;
   r.first_order_optimal = kkt_residual <= kKktTolerance;
-  r.verification = verified ? std::move(*verified)
-                            : verifyPlan(c.model, c.scenario, r.schedule, r.steps, c.options.tolerances);
+  r.verification =
+      verified ? std::move(*verified) : verifyPlan(c.model, c.scenario, r.schedule, r.steps, c.options.tolerances);
   r.trajectory = r.verification.trajectory;
 }
 
@@ -344,8 +349,8 @@ std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const Stat
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < tr.size(); ++k) {
     const State& x = tr.states[k];
-    const double d = std::hypot(x(kNorth) - from(kNorth), x(kEast) - from(kEast)) +
-                     10.0 * std::abs(x(kAltitude) - from(kAltitude));
+    const double d =
+        std::hypot(x(kNorth) - from(kNorth), x(kEast) - from(kEast)) + 10.0 * std::abs(x(kAltitude) - from(kAltitude));
     if (d < best_d) best_d = d, best = k;
   }
   best = std::min(best, tr.size() - 2);

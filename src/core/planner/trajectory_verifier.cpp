@@ -63,7 +63,8 @@ VerificationReport verifyPlan(const AirshipDynamics& model, const Scenario& s, c
     r.max_climb_rate_mps = std::max(r.max_climb_rate_mps, hdot);
     r.max_descent_rate_mps = std::max(r.max_descent_rate_mps, -hdot);
     r.max_abs_gamma_deg = std::max(r.max_abs_gamma_deg, std::abs(rad2deg(x(kGamma))));
-    r.max_power_w = std::max(r.max_power_w, u(kThrottle) * model.thrust().maxThrust(x(kAltitude), x(kGamma)).thrust_n * V);
+    r.max_power_w =
+        std::max(r.max_power_w, u(kThrottle) * model.thrust().maxThrust(x(kAltitude), x(kGamma)).thrust_n * V);
     for (const PathConstraint& c : set.constraints()) {
       const char* name = "";
       const double v = violation(c, set.evaluate(c, x, u, false).value, &name);

@@ -12,17 +12,20 @@ PathConstraintSet::PathConstraintSet(const Scenario& s, const AirshipDynamics& m
   constraints_ = {
       {PathQuantity::kAltitude, b.altitude_min_m, b.altitude_max_m - model.siteElevation(), 1000.0, 1.0, "altitude_min",
        "altitude_max", kAltitude, false, 0.5},
-      {PathQuantity::kSpeed, b.speed_min_mps, b.speed_max_mps, 10.0, 1.0, "speed_min", "speed_max", kSpeed, false, 1e-3},
-      {PathQuantity::kClimbRate, -b.climb_rate_max_mps, b.climb_rate_max_mps, 1.0, 1.0, "climb_rate", "climb_rate", -1, false, 1e-3},
+      {PathQuantity::kSpeed, b.speed_min_mps, b.speed_max_mps, 10.0, 1.0, "speed_min", "speed_max", kSpeed, false,
+       1e-3},
+      {PathQuantity::kClimbRate, -b.climb_rate_max_mps, b.climb_rate_max_mps, 1.0, 1.0, "climb_rate", "climb_rate", -1,
+       false, 1e-3},
       {PathQuantity::kNorth, b.north_min_m, b.north_max_m, 1.0e4, 1.0, "north_min", "north_max", kNorth, false, 1.0},
       {PathQuantity::kEast, b.east_min_m, b.east_max_m, 1.0e4, 1.0, "east_min", "east_max", kEast, false, 1.0},
   };
   if (s.gamma_limit)
-    constraints_.push_back(
-        {PathQuantity::kGamma, -b.gamma_max_rad, b.gamma_max_rad, 0.1, 1.0, "gamma_limit", "gamma_limit", kGamma, false, 5e-5});
+    constraints_.push_back({PathQuantity::kGamma, -b.gamma_max_rad, b.gamma_max_rad, 0.1, 1.0, "gamma_limit",
+                            "gamma_limit", kGamma, false, 5e-5});
   if (s.power_limit)
     constraints_.push_back({PathQuantity::kPower, -inf, b.propulsive_power_max_w, b.propulsive_power_max_w,
-                            b.propulsive_power_max_w, "power_limit", "power_limit", -1, true, 1e-4 * b.propulsive_power_max_w});
+                            b.propulsive_power_max_w, "power_limit", "power_limit", -1, true,
+                            1e-4 * b.propulsive_power_max_w});
   controls_ = {{kThrottle, b.throttle_min, b.throttle_max, "throttle_min", "throttle_max"},
                {kAlpha, -b.alpha_max_rad, b.alpha_max_rad, "alpha_limit", "alpha_limit"},
                {kBank, -b.bank_max_rad, b.bank_max_rad, "bank_limit", "bank_limit"}};

@@ -26,7 +26,11 @@ constexpr double kHessianStep = 1e-6;
 
 MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario& scenario,
                                    const TranscriptionOptions& o)
-    : model_(model), scenario_(scenario), opt_(o), constraints_(scenario, model), nodes_(o.nodes),
+    : model_(model),
+      scenario_(scenario),
+      opt_(o),
+      constraints_(scenario, model),
+      nodes_(o.nodes),
       steps_(o.steps_per_interval) {
   if (nodes_ < 2) throw std::invalid_argument("nodes must be at least 2 (got " + std::to_string(nodes_) + ")");
   if (steps_ < 1) throw std::invalid_argument("steps per interval must be positive");
@@ -44,7 +48,8 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
   scales_.control << 1.0, b.alpha_max_rad, b.bank_max_rad;
   scales_.time = kTimeScale;
   n_ = 3 * nodes_ + 1 + kStateDim * segments_;
-  var_blocks_ = {{"controls", 0, 3 * nodes_}, {"final_time", timeCol(), 1}, {"states", stateCol(1), kStateDim * segments_}};
+  var_blocks_ = {
+      {"controls", 0, 3 * nodes_}, {"final_time", timeCol(), 1}, {"states", stateCol(1), kStateDim * segments_}};
   const std::vector<PathConstraint>& pcs = constraints_.constraints();
   const bool every_step = opt_.path_rows == PathRows::kEveryStep;
   for (int c = 0; c < static_cast<int>(pcs.size()); ++c) {
@@ -347,8 +352,8 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
         const double bound = er.side > 0 ? c.upper - back : c.lower + back;
         double top = -kInf;
         for (int j = 1; j <= S; ++j) {
-          v[j - 1] = er.side * (constraints_.evaluate(c, rollouts_[s].x[j], rollouts_[s].u[j], false).value - bound) /
-                     c.scale;
+          v[j - 1] =
+              er.side * (constraints_.evaluate(c, rollouts_[s].x[j], rollouts_[s].u[j], false).value - bound) / c.scale;
           top = std::max(top, v[j - 1]);
         }
         double sum = 0.0;
@@ -359,12 +364,14 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
         for (int j = 1; j <= S; ++j) {
           const double w = std::exp(rho * (v[j - 1] - top)) / sum;
           if (w > 1e-14)
-            row += (w * er.side) * pathRow(s, j, c, constraints_.evaluate(c, rollouts_[s].x[j], rollouts_[s].u[j], true));
+            row +=
+                (w * er.side) * pathRow(s, j, c, constraints_.evaluate(c, rollouts_[s].x[j], rollouts_[s].u[j], true));
         }
         putLocal(s, row);
       }
   }
-  if (derivatives && nz != jac_.nnz()) throw std::logic_error("MultipleShooting: Jacobian fill does not match its pattern");
+  if (derivatives && nz != jac_.nnz())
+    throw std::logic_error("MultipleShooting: Jacobian fill does not match its pattern");
 }
 
 LocalRow MultipleShooting::localLagrangianGradient(int s, const LocalVector& w, const Eigen::VectorXd& lambda,
@@ -543,7 +550,8 @@ Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, c
   out.head(row_path_) = l.head(from.row_path_);  // defects and terminal rows
   out.tail(m_ - row_node_path_) = l.tail(from.m_ - from.row_node_path_);
   if (opt_.path_rows != PathRows::kEveryStep) {
-    out.segment(row_path_, row_node_path_ - row_path_) = l.segment(from.row_path_, from.row_node_path_ - from.row_path_);
+    out.segment(row_path_, row_node_path_ - row_path_) =
+        l.segment(from.row_path_, from.row_node_path_ - from.row_path_);
     return out;
   }
   const int nc = static_cast<int>(row_constraints_.size()), S = seg_steps_, Sf = from.seg_steps_;
