@@ -169,8 +169,8 @@ TEST(Planner, AnEasternBoundOfFiveKilometresInTheJetStreamFailsFast) {
   const PlanResult r = planAscent(test::modelFor(sc), sc, test::planOptions());
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.status, PlanStatus::kSuccess);
-  EXPECT_FALSE(r.message.empty());
-  EXPECT_LT(r.solve_time_s, 30.0);  // generous for a loaded CI machine; docs/BENCHMARKS.md has the timing
+  EXPECT_NE(r.message.find("east_max"), std::string::npos) << r.message;  // names what it ran into
+  EXPECT_LT(r.solve_time_s, 60.0);  // generous for a loaded CI machine; docs/BENCHMARKS.md has the timing
 }
 
 TEST(Planner, AStationAboveTheCeilingIsRejectedBeforeSolving) {

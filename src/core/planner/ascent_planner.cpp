@@ -12,6 +12,7 @@
 #include "ascent_planner/nlp/optimality_check.h"
 #include "ascent_planner/planner/initial_guess.h"
 #include "ascent_planner/problem/cost.h"
+#include "ascent_planner/problem/path_constraints.h"
 #include "ascent_planner/transcription/multiple_shooting.h"
 
 namespace ascent_planner {
@@ -29,6 +30,10 @@ constexpr double kPolishTolerance = 1e-9;
 /// (docs/BENCHMARKS.md); an infeasible one (an airspace the jet stream must leave) ends here, in a
 /// few seconds, with the constraints that could not be met named.
 constexpr int kMaxStageIterations = 400;
+/// Scaled constraint violation (the transcription scales positions by 10 km, V by 10 m/s, gamma by
+/// 0.1 rad: 1 is kilometres off) above which a
+/// failed coarse solve counts as infeasible rather than numerically stuck near a solution.
+constexpr double kInfeasibleViolation = 1.0;
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
 constexpr double kKktTolerance = 1e-3;
 /// Steps per control interval of the coarse first solve: a fifth of the requested ones, but at
@@ -167,6 +172,30 @@ std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& 
   return std::make_pair(std::move(p), std::move(*v));
 }
 
+/// The path constraints the optimizer held at a bound (within twice its margin, or 1e-6 of the
+/// constraint's unit) at some state of `flown`, each with how many states: what an infeasible
+/// request ran into, e.g. "east_max (at 23 of 41 states)".
+std::string boundConstraints(const PlanContext& c, const Trajectory& flown) {
+  const PathConstraintSet set(c.scenario, c.model);
+  std::vector<std::pair<std::string, int>> held;  // in the constraint set's order
+  const auto count = [&held](const std::string& name) {
+    for (auto& h : held)
+      if (h.first == name) return ++h.second, void();
+    held.emplace_back(name, 1);
+  };
+  for (const PathConstraint& pc : set.constraints()) {
+    const double tol = 2.0 * pc.margin + 1e-6 * pc.unit;
+    for (std::size_t k = 0; k < flown.size(); ++k) {
+      const double g = set.evaluate(pc, flown.states[k], flown.controls[k], false).value;
+      if (std::isfinite(pc.lower) && g <= pc.lower + tol) count(pc.lower_name);
+      if (std::isfinite(pc.upper) && g >= pc.upper - tol) count(pc.upper_name);
+    }
+  }
+  std::ostringstream out;
+  for (const auto& [name, n] : held) out << (out.tellp() > 0 ? ", " : "") << name << " (" << n << " states)";
+  return held.empty() ? "none" : out.str() + " of " + std::to_string(flown.size());
+}
+
 PlanStatus statusOf(SolverStatus s) {
   switch (s) {
     case SolverStatus::kConverged:
@@ -303,6 +332,22 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
       if (s == SolverStatus::kCancelled || s == SolverStatus::kTimeLimit) {
         res.solver_status = s;
         return finish(statusOf(s), std::string(toString(s)) + " in the coarse solve (" + coarse->solver.detail + ")");
+      }
+      // Ipopt could not reduce the coarse problem's infeasibility (local infeasibility, or its
+      // restoration phase failed far from feasible): the request is, locally, infeasible; a finer
+      // grid only costs more of the same (an airspace the jet stream must leave: 200 s).
+      const bool infeasible = s == SolverStatus::kInfeasible || (s == SolverStatus::kNumericalFailure &&
+                                                                 coarse->solver.max_violation > kInfeasibleViolation);
+      if (infeasible) {
+        res.solver_status = s;
+        const MultipleShooting& nc = *coarse->nlp;
+        const std::string held = boundConstraints(c, nc.trajectory(coarse->solver.z));
+        recordPlan(c, nc, coarse->solver.z, std::numeric_limits<double>::infinity());
+        std::ostringstream msg;
+        msg << "infeasible: the dynamics cannot reach the station within the constraints (coarse solve " << toString(s)
+            << ", " << coarse->solver.detail << ", scaled violation " << coarse->solver.max_violation
+            << "); constraints held at their bounds: " << held;
+        return finish(PlanStatus::kNotConverged, msg.str());
       }
       if (coarse->solver.converged()) {
         const MultipleShooting& nc = *coarse->nlp;
