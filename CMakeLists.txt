@@ -14,7 +14,7 @@ if(ASCENT_SANITIZE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
-  message_generation)
+  message_generation rosgraph_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -22,13 +22,15 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_message_files(FILES PlanControls.msg PlanTrajectory.msg ReferenceState.msg WindProfile.msg)
+# Closed loop (issue 12): simulator state, commands, gains, the controller's status, the flight's summary.
+add_message_files(FILES AirshipState.msg ControlCommand.msg FeedbackGains.msg FlightSummary.msg TrackingStatus.msg)
 add_service_files(FILES PlanAscent.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ascent_planner_core
-  CATKIN_DEPENDS roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs message_runtime
+  CATKIN_DEPENDS roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs message_runtime rosgraph_msgs
   DEPENDS EIGEN3)
 
 # ---------------------------------------------------------------------------------------------
@@ -59,6 +61,14 @@ add_library(ascent_planner_core
   src/core/io/scenario_loader.cpp
   src/core/io/trajectory_csv.cpp
   src/core/io/wind_profile_loader.cpp)
+# Flight (issue 12): the tracking LQR and controller, the simulator's truth model, wind and summary.
+target_sources(ascent_planner_core PRIVATE
+  src/core/control/control_limits.cpp
+  src/core/control/tracking_lqr.cpp
+  src/core/control/tracking_controller.cpp
+  src/core/sim/sim_wind.cpp
+  src/core/sim/airship_simulator.cpp
+  src/core/sim/flight_outcome.cpp)
 target_include_directories(ascent_planner_core PUBLIC include)
 target_link_libraries(ascent_planner_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp NLopt::nlopt)
 target_compile_options(ascent_planner_core PRIVATE -Wall -Wextra)
@@ -79,6 +89,24 @@ target_compile_definitions(ascent_planner_ros PRIVATE ASCENT_DEFAULT_CONFIG_DIR=
 add_dependencies(ascent_planner_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 add_executable(ascent_planner_node src/ros/ascent_planner_node.cpp)
 target_link_libraries(ascent_planner_node ascent_planner_ros)
+
+# Closed loop (issue 12): the airship simulator and the tracking controller (src/ros/*_node.cpp),
+# their message conversions and the controller's one client of the planner.
+add_library(ascent_planner_flight src/ros/flight_conversions.cpp src/ros/planner_client.cpp
+  src/ros/airship_sim_node.cpp src/ros/tracking_controller_node.cpp)
+target_include_directories(ascent_planner_flight PUBLIC include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ascent_planner_flight PUBLIC ascent_planner_ros ascent_planner_core ${catkin_LIBRARIES})
+target_compile_definitions(ascent_planner_flight PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+target_compile_options(ascent_planner_flight PRIVATE -Wall -Wextra)
+add_dependencies(ascent_planner_flight ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_executable(airship_sim_node src/ros/airship_sim_main.cpp)
+target_link_libraries(airship_sim_node ascent_planner_flight)
+add_executable(tracking_controller_node src/ros/tracking_controller_main.cpp)
+target_link_libraries(tracking_controller_node ascent_planner_flight)
+install(TARGETS ascent_planner_flight airship_sim_node tracking_controller_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ascent_planner_core ascent_planner_ros ascent_planner_node ascent_plan
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -104,10 +132,21 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_solver ascent_planner_core)
   target_compile_definitions(test_solver PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
+  # Closed loop (issue 12): the tracking LQR, the controller, the simulator's winds; no ROS, fast.
+  catkin_add_gtest(test_flight test/test_flight.cpp test/test_main.cpp)
+  target_link_libraries(test_flight ascent_planner_core)
+  target_compile_definitions(test_flight PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    ASCENT_TEST_PLAN_CSV="${PROJECT_SOURCE_DIR}/docs/figures/case2.csv")
+
   # Command line and scripts (plot_ascent, reproduce_paper), unittest with JUnit output.
   catkin_run_tests_target("pyunit" test_scripts "pyunit-test_scripts.xml"
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_scripts.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_scripts.xml"
     DEPENDENCIES ascent_plan)
+
+  # scripts/closed_loop (issue 12): arguments, a bad wind file, one short headless flight.
+  catkin_run_tests_target("pyunit" test_closed_loop_script "pyunit-test_closed_loop_script.xml"
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_closed_loop_script.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_closed_loop_script.xml"
+    DEPENDENCIES ascent_plan ascent_planner_node airship_sim_node tracking_controller_node)
 
   # Integration tests with their own master (rostest).
   find_package(rostest REQUIRED)
@@ -115,4 +154,21 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_planner_node_ros PRIVATE include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
   target_link_libraries(test_planner_node_ros ascent_planner_ros ${catkin_LIBRARIES})
   add_dependencies(test_planner_node_ros ascent_planner_node ${PROJECT_NAME}_generate_messages_cpp)
+
+  # Closed loop (issue 12), with their own master: the simulator and the controller alone (fast), and
+  # the whole loop with the planner (slow today: every replan waits for a 35-90 s solve).
+  foreach(t airship_sim tracking_controller closed_loop)
+    if(t STREQUAL "closed_loop")
+      set(src test/test_closed_loop.cpp)
+    else()
+      set(src test/test_${t}_node.cpp)
+    endif()
+    add_rostest_gtest(test_${t}_ros test/${t}.test ${src})
+    target_include_directories(test_${t}_ros PRIVATE include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+    target_link_libraries(test_${t}_ros ascent_planner_core ${catkin_LIBRARIES})
+    target_compile_definitions(test_${t}_ros PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+      ASCENT_TEST_PLAN_CSV="${PROJECT_SOURCE_DIR}/docs/figures/case2.csv")
+    add_dependencies(test_${t}_ros airship_sim_node tracking_controller_node ascent_planner_node
+      ${PROJECT_NAME}_generate_messages_cpp)
+  endforeach()
 endif()

@@ -19,6 +19,7 @@
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>eigen</depend>
   <depend>nlopt</depend>
   <depend>yaml-cpp</depend>

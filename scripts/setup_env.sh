@@ -8,6 +8,7 @@ ASCENT_PACKAGES=(
   build-essential cmake catkin libroscpp-dev ros-message-generation ros-message-runtime
   libstd-msgs-dev libstd-srvs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   ros-std-msgs ros-std-srvs ros-geometry-msgs ros-nav-msgs ros-visualization-msgs ros-actionlib-msgs
+  libros-rosgraph-msgs-dev python3-rosgraph-msgs python3-rospy python3-roslaunch
   librostest-dev python3-rostest rosbash ros-core python3-rosservice python3-rostopic
   python3-std-msgs python3-std-srvs python3-geometry-msgs python3-nav-msgs python3-visualization-msgs
   libnlopt-cxx-dev libeigen3-dev googletest libyaml-cpp-dev nlohmann-json3-dev libcli11-dev

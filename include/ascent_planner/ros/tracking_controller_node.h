@@ -1,0 +1,79 @@
+/// @file tracking_controller_node.h
+/// @brief The tracking controller as a roscpp node over the core's TrackingController: commands
+///        = the plan's feed-forward + time-varying LQR feedback, replanning through PlannerClient.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <ros/ros.h>
+
+#include "ascent_planner/AirshipState.h"
+#include "ascent_planner/ControlCommand.h"
+#include "ascent_planner/WindProfile.h"
+#include "ascent_planner/control/tracking_controller.h"
+#include "ascent_planner/io/config_loader.h"
+#include "ascent_planner/problem/scenario.h"
+#include "ascent_planner/ros/planner_client.h"
+
+namespace ascent_planner {
+
+/// Topics (relative names, remapped by launch/closed_loop.launch):
+///   state (sub, AirshipState), plan (sub, PlanTrajectory: plans others requested, flown from
+///   their header stamp), ~wind_profile (sub, WindProfile: replan in it), ~command (pub,
+///   ControlCommand, one per state), ~feedback_gains (pub latched, FeedbackGains, one per plan),
+///   ~status (pub, TrackingStatus).
+/// Private parameters:
+///   ~config_file, ~scenarios_file, ~scenario (case2): the model, the bounds and the requests
+///   ~controller (lqr_replan): open_loop | lqr | lqr_replan
+///   ~state_scale [6], ~control_scale [3], ~terminal_weight_s: LqrWeights (SI units, radians)
+///   ~replan_position_error, ~replan_altitude_error (m), ~replan_lead_time, ~min_replan_interval,
+///   ~min_replan_horizon, ~blend_time (s): TrackingControllerOptions
+///   ~lockstep (true): when a replan is due to start and has not arrived, answer no state until it
+///     does (a lockstep simulator then waits, so results do not depend on the planner's speed)
+///   ~plan_on_start (true): ask for the first plan from the first state
+///   ~state_timeout (2 s wall): after this without a state, hold (re-send) the last command and say so
+///   ~planner_service (/plan_ascent), ~planner_wind_topic (/ascent_planner/wind_profile), ~hold_wind
+class TrackingControllerNode {
+ public:
+  TrackingControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  void onState(const AirshipState::ConstPtr& m);
+  void onWindProfile(const WindProfile::ConstPtr& m);
+  void onTimer(const ros::WallTimerEvent&);
+  /// Takes planner answers and topic plans; returns true if a plan was adopted.
+  void collectPlans();
+  /// Answers the last state if it has not been answered and may be now.
+  void serve();
+  void adopt(const Trajectory& plan, double start_time_s, const std::string& origin);
+  void publishStatus(const ros::Time& stamp, const TrackingOutput* out);
+
+  ros::NodeHandle nh_, pnh_;
+  PlannerConfig config_;
+  Scenario scenario_;
+  TrackingControllerOptions options_;
+  std::unique_ptr<TrackingController> controller_;
+  std::unique_ptr<PlannerClient> planner_;
+  std::shared_ptr<const AirshipDynamics> base_model_;
+  bool lockstep_ = true, plan_on_start_ = true, hold_wind_ = false;
+  double state_timeout_s_ = 2.0;
+  std::string frame_id_;
+
+  ros::Subscriber state_sub_, wind_sub_;
+  ros::Publisher command_pub_, gains_pub_, status_pub_, planner_wind_pub_;
+  ros::WallTimer timer_;
+
+  AirshipState::ConstPtr last_state_;
+  bool last_state_answered_ = true;
+  ros::WallTime last_state_wall_;
+  bool state_lost_reported_ = false;
+  std::optional<ControlCommand> last_command_;
+  std::string wind_ = "";             ///< "" (the scenario's) or "current" after a ~wind_profile
+  std::string forced_replan_reason_;  ///< set by a new wind profile until a request goes out
+  std::string last_event_;
+  bool first_plan_failed_ = false;
+};
+
+}  // namespace ascent_planner

@@ -1,0 +1,228 @@
+#include "ascent_planner/ros/tracking_controller_node.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ascent_planner/FeedbackGains.h"
+#include "ascent_planner/TrackingStatus.h"
+#include "ascent_planner/environment/tabulated_wind.h"
+#include "ascent_planner/io/scenario_loader.h"
+#include "ascent_planner/ros/flight_conversions.h"
+
+namespace ascent_planner {
+
+namespace {
+std::string packageConfigDir() { return ASCENT_DEFAULT_CONFIG_DIR; }
+
+template <int N>
+Eigen::Matrix<double, N, 1> vectorParam(ros::NodeHandle& pnh, const std::string& name,
+                                        const Eigen::Matrix<double, N, 1>& fallback) {
+  std::vector<double> v;
+  if (!pnh.getParam(name, v)) return fallback;
+  if (static_cast<int>(v.size()) != N)
+    throw std::invalid_argument("~" + name + " needs " + std::to_string(N) + " values (got " +
+                                std::to_string(v.size()) + ")");
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data());
+}
+}  // namespace
+
+TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  const std::string config_file = pnh_.param<std::string>("config_file", packageConfigDir() + "/via200.yaml");
+  const std::string scenarios_file = pnh_.param<std::string>("scenarios_file", packageConfigDir() + "/scenarios.yaml");
+  config_ = loadConfig(config_file);  // throws InputError: main() reports it and exits
+  const ScenarioSet scenarios = loadScenarios(scenarios_file, config_);
+  scenario_ = scenarios.get(pnh_.param<std::string>("scenario", scenarios.default_name));
+  options_.mode = parseTrackingMode(pnh_.param<std::string>("controller", "lqr_replan"));
+  options_.weights.state_scale = vectorParam<kStateDim>(pnh_, "state_scale", options_.weights.state_scale);
+  options_.weights.control_scale = vectorParam<kControlDim>(pnh_, "control_scale", options_.weights.control_scale);
+  options_.weights.terminal_weight_s = pnh_.param("terminal_weight_s", options_.weights.terminal_weight_s);
+  options_.replan_position_error_m = pnh_.param("replan_position_error", options_.replan_position_error_m);
+  options_.replan_altitude_error_m = pnh_.param("replan_altitude_error", options_.replan_altitude_error_m);
+  options_.replan_lead_time_s = pnh_.param("replan_lead_time", options_.replan_lead_time_s);
+  options_.min_replan_interval_s = pnh_.param("min_replan_interval", options_.min_replan_interval_s);
+  options_.min_replan_horizon_s = pnh_.param("min_replan_horizon", options_.min_replan_horizon_s);
+  options_.blend_time_s = pnh_.param("blend_time", options_.blend_time_s);
+  validate(options_);  // throws std::invalid_argument naming the option
+  lockstep_ = pnh_.param("lockstep", true);
+  plan_on_start_ = pnh_.param("plan_on_start", true);
+  hold_wind_ = pnh_.param("hold_wind", false);
+  state_timeout_s_ = pnh_.param("state_timeout", 2.0);
+  if (!(state_timeout_s_ > 0.0)) throw std::invalid_argument("~state_timeout must be positive");
+  frame_id_ = pnh_.param<std::string>("frame_id", "map");
+
+  base_model_ = std::make_shared<AirshipDynamics>(config_.model, makeWind(config_.wind, scenario_.wind));
+  controller_ = std::make_unique<TrackingController>(base_model_, scenario_, options_);
+  PlannerClient::Settings ps;
+  ps.service = pnh_.param<std::string>("planner_service", "/plan_ascent");
+  ps.scenario = scenario_.name;
+  planner_ = std::make_unique<PlannerClient>(nh_, ps);
+
+  command_pub_ = pnh_.advertise<ControlCommand>("command", 10);
+  gains_pub_ = pnh_.advertise<FeedbackGains>("feedback_gains", 1, true);
+  status_pub_ = pnh_.advertise<TrackingStatus>("status", 10);
+  planner_wind_pub_ = nh_.advertise<WindProfile>(
+      pnh_.param<std::string>("planner_wind_topic", "/ascent_planner/wind_profile"), 1, true);
+  state_sub_ = nh_.subscribe("state", 10, &TrackingControllerNode::onState, this);
+  wind_sub_ = pnh_.subscribe("wind_profile", 1, &TrackingControllerNode::onWindProfile, this);
+  timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &TrackingControllerNode::onTimer, this);
+  ROS_INFO_STREAM("tracking_controller: " << name(options_.mode) << " on scenario '" << scenario_.name
+                                          << "' (plan wind " << scenario_.wind << "), lockstep "
+                                          << (lockstep_ ? "on" : "off"));
+}
+
+void TrackingControllerNode::onWindProfile(const WindProfile::ConstPtr& m) {
+  std::shared_ptr<const AirshipDynamics> model;
+  try {
+    auto wind = std::make_shared<TabulatedWind>("current", m->altitude, m->wind_east, m->wind_north);
+    model = std::make_shared<AirshipDynamics>(base_model_->withWind(wind));
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM("wind_profile from '" << m->source << "' rejected: " << e.what() << "; the previous wind stays");
+    return;
+  }
+  controller_->setModel(model);
+  planner_wind_pub_.publish(*m);  // the planner's 'current' profile
+  wind_ = "current";
+  forced_replan_reason_ = "new wind profile from '" + m->source + "'";
+  last_event_ = forced_replan_reason_;
+  ROS_INFO_STREAM("tracking_controller: " << forced_replan_reason_ << " (" << m->altitude.size()
+                                          << " levels): the next plans use it");
+}
+
+void TrackingControllerNode::adopt(const Trajectory& plan, double start_time_s, const std::string& origin) {
+  try {
+    controller_->adoptPlan(plan, start_time_s);
+  } catch (const std::invalid_argument& e) {
+    last_event_ = "plan from " + origin + " rejected: " + e.what();
+    ROS_ERROR_STREAM("tracking_controller: " << last_event_ << "; keeping the previous plan");
+    return;
+  }
+  const TrackingLqr* lqr = controller_->latestLqr();
+  gains_pub_.publish(
+      flight_conversions::toFeedbackGains(*lqr, options_.weights, ros::Time(start_time_s), frame_id_, scenario_.name));
+  last_event_ = "plan from " + origin + " adopted: starts at t = " + std::to_string(start_time_s) + " s, lasts " +
+                std::to_string(lqr->duration()) + " s";
+  ROS_INFO_STREAM("tracking_controller: " << last_event_);
+}
+
+void TrackingControllerNode::collectPlans() {
+  if (std::optional<PlannerClient::Answer> a = planner_->takeAnswer()) {
+    const std::optional<ReplanRequest> req = controller_->outstanding();
+    std::string why;
+    if (req && req->id == a->id && controller_->completeReplan(a->id, a->success ? &a->plan : nullptr, &why)) {
+      const TrackingLqr* lqr = controller_->latestLqr();
+      gains_pub_.publish(flight_conversions::toFeedbackGains(*lqr, options_.weights, ros::Time(req->start_time_s),
+                                                             frame_id_, scenario_.name));
+      last_event_ = "plan " + std::to_string(a->id) + " (" + req->reason +
+                    ") adopted: starts at t = " + std::to_string(req->start_time_s) + " s, lasts " +
+                    std::to_string(lqr->duration()) + " s";
+      ROS_INFO_STREAM("tracking_controller: " << last_event_);
+    } else {
+      last_event_ = "plan " + std::to_string(a->id) + " failed: " + a->message + (why.empty() ? "" : " (" + why + ")");
+      if (controller_->hasPlan()) {
+        ROS_WARN_STREAM("tracking_controller: " << last_event_ << "; keeping the current plan");
+      } else {
+        first_plan_failed_ = true;
+        ROS_ERROR_STREAM("tracking_controller: " << last_event_ << "; no plan to fly");
+      }
+    }
+  }
+  try {
+    while (std::optional<PlannerClient::TopicPlan> p = planner_->takeTopicPlan())
+      adopt(p->plan, p->start_time_s, "the plan topic");
+  } catch (const std::invalid_argument& e) {
+    last_event_ = std::string("plan from the plan topic rejected: ") + e.what();
+    ROS_ERROR_STREAM("tracking_controller: " << last_event_ << "; keeping the previous plan");
+  }
+}
+
+void TrackingControllerNode::onState(const AirshipState::ConstPtr& m) {
+  last_state_wall_ = ros::WallTime::now();
+  if (state_lost_reported_) {
+    ROS_INFO("tracking_controller: the state arrives again");
+    state_lost_reported_ = false;
+  }
+  if (last_command_ && m->header.stamp == last_command_->header.stamp) {
+    command_pub_.publish(*last_command_);  // the simulator re-sent a state we answered: our answer was lost
+    return;
+  }
+  last_state_ = m;
+  last_state_answered_ = m->flight_ended;  // the end of the flight needs no answer
+  serve();
+}
+
+void TrackingControllerNode::serve() {
+  collectPlans();
+  if (!last_state_ || last_state_answered_) return;
+  const ros::Time stamp = last_state_->header.stamp;
+  const double t = stamp.toSec();
+  const State x = flight_conversions::toState(*last_state_);
+  if (!controller_->hasPlan()) {
+    if (plan_on_start_ && !first_plan_failed_ && !planner_->busy()) {
+      if (std::optional<ReplanRequest> r = controller_->replanRequest(t, x)) {
+        planner_->request(*r, wind_, hold_wind_);
+        last_event_ = "first plan requested from t = " + std::to_string(t) + " s";
+        ROS_INFO_STREAM("tracking_controller: " << last_event_);
+      }
+    }
+    publishStatus(stamp, nullptr);
+    return;
+  }
+  if (lockstep_ && controller_->waitingForReplan(t)) {
+    publishStatus(stamp, nullptr);  // no answer: the lockstep simulator holds its clock until the plan is in
+    return;
+  }
+  const TrackingOutput out = controller_->update(t, x);
+  if (!out.finished && !planner_->busy()) {
+    if (std::optional<ReplanRequest> r = controller_->replanRequest(t, x, forced_replan_reason_)) {
+      planner_->request(*r, wind_, hold_wind_);
+      forced_replan_reason_.clear();
+      last_event_ = "replan " + std::to_string(r->id) + " requested at t = " + std::to_string(t) + " s (" + r->reason +
+                    "), to start at t = " + std::to_string(r->start_time_s) + " s";
+      ROS_INFO_STREAM("tracking_controller: " << last_event_);
+    }
+  }
+  last_command_ = flight_conversions::toCommand(out.command, stamp, out.finished);
+  command_pub_.publish(*last_command_);
+  last_state_answered_ = true;
+  publishStatus(stamp, &out);
+  if (out.finished) ROS_INFO_STREAM("tracking_controller: the plan has ended at t = " << t << " s");
+}
+
+void TrackingControllerNode::publishStatus(const ros::Time& stamp, const TrackingOutput* out) {
+  TrackingStatus s;
+  s.header.stamp = stamp;
+  s.header.frame_id = frame_id_;
+  s.controller = name(options_.mode);
+  if (const TrackingLqr* lqr = controller_->currentLqr()) s.plan_duration = lqr->duration();
+  if (out) {
+    s.plan_time = out->plan_time_s;
+    s.position_error = std::hypot(out->error(kNorth), out->error(kEast));
+    s.altitude_error = out->error(kAltitude);
+    s.heading_error = out->error(kHeading);
+    s.saturated = out->saturation.any();
+    s.blending = out->blending;
+    s.finished = out->finished;
+  }
+  s.replan_pending = controller_->outstanding().has_value();
+  s.plans = controller_->plansAdopted();
+  s.replans = controller_->replans();
+  s.replan_failures = controller_->replanFailures();
+  s.message = last_event_;
+  status_pub_.publish(s);
+}
+
+void TrackingControllerNode::onTimer(const ros::WallTimerEvent&) {
+  serve();  // a state held for a replan is answered as soon as the plan is in
+  if (!last_state_ || last_state_->flight_ended || !last_command_) return;
+  const double silent = (ros::WallTime::now() - last_state_wall_).toSec();
+  if (silent > state_timeout_s_) {
+    if (!state_lost_reported_) {
+      ROS_WARN_STREAM("tracking_controller: no state for " << silent << " s: holding the last command");
+      state_lost_reported_ = true;
+    }
+    command_pub_.publish(*last_command_);
+    last_state_wall_ = ros::WallTime::now();  // re-send once per timeout while the state is missing
+  }
+}
+
+}  // namespace ascent_planner
