@@ -1,0 +1,235 @@
+// rostest of tracking_controller_node (test/tracking_controller.test): the test publishes the plan
+// and the states and checks the commands against the core's TrackingController, the gains, the
+// rejection of bad plans and what happens when the state stops arriving.
+#include <atomic>
+#include <mutex>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+
+#include "ascent_planner/AirshipState.h"
+#include "ascent_planner/ControlCommand.h"
+#include "ascent_planner/FeedbackGains.h"
+#include "ascent_planner/PlanTrajectory.h"
+#include "ascent_planner/TrackingStatus.h"
+#include "ascent_planner/control/tracking_controller.h"
+#include "ascent_planner/dynamics/simulation.h"
+#include "ascent_planner/io/scenario_loader.h"
+#include "ascent_planner/io/trajectory_csv.h"
+
+using namespace ascent_planner;
+
+namespace {
+
+struct Fixture {
+  PlannerConfig config = loadConfig(std::string(ASCENT_TEST_CONFIG_DIR) + "/via200.yaml");
+  Scenario scenario = loadScenarios(std::string(ASCENT_TEST_CONFIG_DIR) + "/scenarios.yaml", config).get("case2");
+  std::shared_ptr<const AirshipDynamics> model =
+      std::make_shared<AirshipDynamics>(config.model, makeWind(config.wind, "jet_stream"));
+  Trajectory plan = simulate(*model, scenario.boundary.initial, readControlScheduleCsv(ASCENT_TEST_PLAN_CSV), 8000);
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+PlanTrajectory toMessage(const Trajectory& t) {
+  PlanTrajectory m;
+  m.header.frame_id = "map";
+  m.scenario = "case2";
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const State& x = t.states[k];
+    const Control& u = t.controls[k];
+    m.time_from_start.push_back(t.time_s[k]);
+    m.speed.push_back(x(kSpeed));
+    m.gamma.push_back(x(kGamma));
+    m.heading.push_back(x(kHeading));
+    m.north.push_back(x(kNorth));
+    m.east.push_back(x(kEast));
+    m.altitude.push_back(x(kAltitude));
+    m.throttle.push_back(u(kThrottle));
+    m.alpha.push_back(u(kAlpha));
+    m.bank.push_back(u(kBank));
+  }
+  return m;
+}
+
+AirshipState stateMessage(double t, const State& x) {
+  AirshipState s;
+  s.header.stamp = ros::Time(t);
+  s.speed = x(kSpeed);
+  s.gamma = x(kGamma);
+  s.heading = x(kHeading);
+  s.north = x(kNorth);
+  s.east = x(kEast);
+  s.altitude = x(kAltitude);
+  return s;
+}
+
+class Harness {
+ public:
+  Harness() {
+    state_pub_ = nh_.advertise<AirshipState>("state", 10);
+    plan_pub_ = nh_.advertise<PlanTrajectory>("plan", 1, true);
+    cmd_sub_ = nh_.subscribe("tracking_controller/command", 100, &Harness::onCommand, this);
+    gains_sub_ = nh_.subscribe("tracking_controller/feedback_gains", 10, &Harness::onGains, this);
+    status_sub_ = nh_.subscribe("tracking_controller/status", 100, &Harness::onStatus, this);
+    log_sub_ = nh_.subscribe("/rosout", 100, &Harness::onLog, this);
+    spinner_.start();
+    for (int i = 0; i < 100 && (state_pub_.getNumSubscribers() == 0 || cmd_sub_.getNumPublishers() == 0); ++i)
+      ros::WallDuration(0.1).sleep();
+  }
+  template <typename Pred>
+  bool waitFor(Pred pred, double seconds = 10.0) {
+    for (int i = 0; i < seconds * 100; ++i) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (pred()) return true;
+      }
+      ros::WallDuration(0.01).sleep();
+    }
+    return false;
+  }
+  /// Publishes a state and returns the command that answers it.
+  std::optional<ControlCommand> answer(double t, const State& x) {
+    state_pub_.publish(stateMessage(t, x));
+    std::optional<ControlCommand> c;
+    waitFor([&] {
+      for (const auto& m : commands_)
+        if (m.header.stamp == ros::Time(t)) c = m;
+      return c.has_value();
+    });
+    return c;
+  }
+  int commandsFor(double t) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    int n = 0;
+    for (const auto& m : commands_) n += m.header.stamp == ros::Time(t);
+    return n;
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher state_pub_, plan_pub_;
+  std::mutex mutex_;
+  std::vector<ControlCommand> commands_;
+  std::vector<FeedbackGains> gains_;
+  std::vector<TrackingStatus> status_;
+  std::vector<std::string> log_;
+
+ private:
+  void onCommand(const ControlCommand& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    commands_.push_back(m);
+  }
+  void onGains(const FeedbackGains& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    gains_.push_back(m);
+  }
+  void onStatus(const TrackingStatus& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status_.push_back(m);
+  }
+  void onLog(const rosgraph_msgs::Log& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (m.name.find("tracking_controller") != std::string::npos) log_.push_back(m.msg);
+  }
+  ros::Subscriber cmd_sub_, gains_sub_, status_sub_, log_sub_;
+  ros::AsyncSpinner spinner_{2};
+};
+
+void expectSameCommand(const ControlCommand& m, const Control& u) {
+  EXPECT_NEAR(m.throttle, u(kThrottle), 1e-9);
+  EXPECT_NEAR(m.alpha, u(kAlpha), 1e-9);
+  EXPECT_NEAR(m.bank, u(kBank), 1e-9);
+}
+
+}  // namespace
+
+// One test in order: the node keeps its plan between steps.
+TEST(TrackingControllerNode, FliesAPlanFromTheTopicAndHandlesBadInput) {
+  Fixture& f = fixture();
+  Harness h;
+  TrackingControllerOptions o;
+  o.mode = TrackingMode::kLqr;
+  TrackingController reference(f.model, f.scenario, o);  // the core law the node must reproduce
+  reference.adoptPlan(f.plan, 0.0);
+
+  // No plan yet: a state gets no command.
+  h.state_pub_.publish(stateMessage(0.0, f.plan.states[0]));
+  ros::WallDuration(0.5).sleep();
+  EXPECT_EQ(h.commandsFor(0.0), 0);
+
+  // The plan on the topic: its gains are published, 3 x 6 per step, the core's values.
+  h.plan_pub_.publish(toMessage(f.plan));
+  ASSERT_TRUE(h.waitFor([&] { return !h.gains_.empty(); }));
+  {
+    const FeedbackGains g = h.gains_.front();
+    const TrackingLqr& lqr = *reference.currentLqr();
+    ASSERT_EQ(g.time_from_start.size(), lqr.steps());
+    ASSERT_EQ(g.gains.size(), 18 * lqr.steps());
+    for (std::size_t k : {0u, 3000u, 7999u})
+      for (int i = 0; i < 18; ++i)
+        EXPECT_NEAR(g.gains[18 * k + i], lqr.gains()[k](i / 6, i % 6),
+                    1e-9 * (1.0 + std::abs(lqr.gains()[k](i / 6, i % 6))));
+  }
+
+  // On the plan: the feed-forward. Off the plan: the core's feedback, limited and saturated.
+  auto c0 = h.answer(0.0, f.plan.states[0]);
+  ASSERT_TRUE(c0);
+  expectSameCommand(*c0, f.plan.controls[0]);
+  EXPECT_FALSE(c0->final);
+  State x = reference.currentLqr()->reference(3000.0);
+  x(kAltitude) += 60.0;
+  x(kNorth) += 500.0;
+  x(kHeading) += 0.05;
+  auto c1 = h.answer(3000.0, x);
+  ASSERT_TRUE(c1);
+  expectSameCommand(*c1, reference.update(3000.0, x).command);
+  EXPECT_LT(c1->alpha, reference.currentLqr()->feedForward(3000.0)(kAlpha));  // too high: less lift
+
+  // Bad plans are rejected with a log; the previous plan stays.
+  Trajectory one;
+  one.time_s = {0.0};
+  one.states = {f.plan.states[0]};
+  one.controls = {f.plan.controls[0]};
+  h.plan_pub_.publish(toMessage(one));
+  Trajectory nan = f.plan;
+  nan.states[100](kSpeed) = std::nan("");
+  ros::WallDuration(0.3).sleep();
+  h.plan_pub_.publish(toMessage(nan));
+  EXPECT_TRUE(h.waitFor([&] {
+    int n = 0;
+    for (const auto& l : h.log_) n += l.find("rejected") != std::string::npos;
+    return n >= 2;
+  }));
+  auto c2 = h.answer(3001.0, x);
+  ASSERT_TRUE(c2);
+  expectSameCommand(*c2, reference.update(3001.0, x).command);
+  EXPECT_EQ(h.gains_.size(), 1u);
+
+  // The state stops: the last command is held (sent again) and the node says so.
+  EXPECT_TRUE(h.waitFor([&] {
+    int n = 0;
+    for (const auto& m : h.commands_) n += m.header.stamp == ros::Time(3001.0);
+    bool said = false;
+    for (const auto& l : h.log_) said = said || l.find("holding the last command") != std::string::npos;
+    return n >= 2 && said;
+  }));
+
+  // Past the plan's end the command carries `final`.
+  auto c3 = h.answer(19000.0, f.plan.states.back());
+  ASSERT_TRUE(c3);
+  EXPECT_TRUE(c3->final);
+  ASSERT_TRUE(h.waitFor([&] { return !h.status_.empty() && h.status_.back().finished; }));
+  EXPECT_EQ(h.status_.back().plans, 1u);
+  EXPECT_EQ(h.status_.back().controller, "lqr");
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_tracking_controller");
+  return RUN_ALL_TESTS();
+}
