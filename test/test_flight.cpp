@@ -284,13 +284,35 @@ TEST(TrackingController, RequestsAReplanWhenTheErrorPassesAThreshold) {
   EXPECT_TRUE(c.replanRequest(t + 300.0, x, "new wind profile"));  // forced
   TrackingController late(m, case2(), o);
   late.adoptPlan(case2Plan(), 0.0);
-  State far = late.currentLqr()->reference(18000.0);
+  State far = late.currentLqr()->reference(18600.0);
   far(kNorth) += 5000.0;
-  EXPECT_FALSE(late.replanRequest(18000.0, far));  // too little of the plan left
+  EXPECT_FALSE(late.replanRequest(18600.0, far));  // too little of the plan left
   o.mode = TrackingMode::kLqr;
   TrackingController lqr_only(m, case2(), o);
   lqr_only.adoptPlan(case2Plan(), 0.0);
   EXPECT_FALSE(lqr_only.replanRequest(t, x));
+}
+
+// Near the plan's end the thresholds and the interval shrink to their final values.
+TEST(TrackingController, ReplansMoreOftenOnTheFinalApproach) {
+  TrackingControllerOptions o;
+  TrackingController c(jetModel(), case2(), o);
+  const ReplanThresholds cruise = c.replanThresholds(2.0 * o.final_approach_s);
+  EXPECT_DOUBLE_EQ(cruise.position_error_m, o.replan_position_error_m);
+  EXPECT_DOUBLE_EQ(cruise.altitude_error_m, o.replan_altitude_error_m);
+  EXPECT_DOUBLE_EQ(cruise.interval_s, o.min_replan_interval_s);
+  const ReplanThresholds half = c.replanThresholds(0.5 * o.final_approach_s);
+  EXPECT_DOUBLE_EQ(half.position_error_m, 0.5 * (o.replan_position_error_m + o.final_position_error_m));
+  const ReplanThresholds end = c.replanThresholds(0.0);
+  EXPECT_DOUBLE_EQ(end.position_error_m, o.final_position_error_m);
+  EXPECT_DOUBLE_EQ(end.altitude_error_m, o.final_altitude_error_m);
+  EXPECT_DOUBLE_EQ(end.interval_s, o.final_replan_interval_s);
+  // 600 m off with 20 min to go: below the cruise threshold, above the one in force.
+  c.adoptPlan(case2Plan(), 0.0);
+  const double t = case2Plan().time_s.back() - 1200.0;
+  State x = c.currentLqr()->reference(t);
+  x(kEast) += 600.0;
+  EXPECT_TRUE(c.replanRequest(t, x));
 }
 
 // The replan's start state is clamped into what the planner accepts (Eq. 26, the gamma limit).

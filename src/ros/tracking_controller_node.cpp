@@ -42,6 +42,12 @@ TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHand
   options_.min_replan_interval_s = pnh_.param("min_replan_interval", options_.min_replan_interval_s);
   options_.min_replan_horizon_s = pnh_.param("min_replan_horizon", options_.min_replan_horizon_s);
   options_.blend_time_s = pnh_.param("blend_time", options_.blend_time_s);
+  options_.final_approach_s = pnh_.param("final_approach", options_.final_approach_s);
+  options_.final_position_error_m = pnh_.param("final_position_error", options_.final_position_error_m);
+  options_.final_altitude_error_m = pnh_.param("final_altitude_error", options_.final_altitude_error_m);
+  options_.final_replan_interval_s = pnh_.param("final_replan_interval", options_.final_replan_interval_s);
+  options_.feedback_position_limit_m = pnh_.param("feedback_position_limit", options_.feedback_position_limit_m);
+  options_.feedback_altitude_limit_m = pnh_.param("feedback_altitude_limit", options_.feedback_altitude_limit_m);
   validate(options_);  // throws std::invalid_argument naming the option
   lockstep_ = pnh_.param("lockstep", true);
   plan_on_start_ = pnh_.param("plan_on_start", true);
@@ -172,6 +178,7 @@ void TrackingControllerNode::serve() {
     return;
   }
   const TrackingOutput out = controller_->update(t, x);
+  last_output_ = out;
   if (!out.finished && !planner_->busy()) {
     if (std::optional<ReplanRequest> r = controller_->replanRequest(t, x, forced_replan_reason_)) {
       planner_->request(*r, wind_, hold_wind_);
@@ -194,6 +201,7 @@ void TrackingControllerNode::publishStatus(const ros::Time& stamp, const Trackin
   s.header.frame_id = frame_id_;
   s.controller = name(options_.mode);
   if (const TrackingLqr* lqr = controller_->currentLqr()) s.plan_duration = lqr->duration();
+  if (!out && last_output_) out = &*last_output_;  // held for a replan: the last command's figures
   if (out) {
     s.plan_time = out->plan_time_s;
     s.position_error = std::hypot(out->error(kNorth), out->error(kEast));

@@ -42,16 +42,24 @@ struct TrackingControllerOptions {
   double feedback_position_limit_m = 1000.0;
   /// The feedback sees at most this altitude error, m (0: no limit).
   double feedback_altitude_limit_m = 100.0;
-  /// Replan when the horizontal distance to the reference exceeds this, m.
+  /// Replan when the horizontal distance to the reference exceeds this, m ...
   double replan_position_error_m = 1000.0;
-  /// Replan when |h - h_ref| exceeds this, m.
+  /// ... or |h - h_ref| exceeds this, m ...
   double replan_altitude_error_m = 100.0;
+  /// ... and the last request is at least this old, s.
+  double min_replan_interval_s = 600.0;
+  /// Over the plan's last final_approach_s (counted from the new plan's start) the three figures
+  /// above fall linearly to the final_* ones at the end: a plan made at full throttle has no margin
+  /// to catch up with in a stronger wind (measured: on plan 600 s before the end of case 2 in the
+  /// jet x1.2, the LQR alone still ends 800 m off), so the last plans must be short and fresh.
+  double final_approach_s = 3600.0;
+  double final_position_error_m = 200.0;
+  double final_altitude_error_m = 20.0;
+  double final_replan_interval_s = 120.0;
+  /// No replan when less than this would remain of the plan at the new plan's start, s.
+  double min_replan_horizon_s = 300.0;
   /// The new plan starts this long after the request (the planner's time budget), s.
   double replan_lead_time_s = 60.0;
-  /// At least this long between two requests, s.
-  double min_replan_interval_s = 600.0;
-  /// No replan when less than this remains of the plan after the lead time, s.
-  double min_replan_horizon_s = 900.0;
   /// The command blends from the old plan's law to the new one over this time, s (0: no blend).
   double blend_time_s = 60.0;
   /// RK4 step of the prediction (the command held over each step, as the simulator does), s.
@@ -60,6 +68,13 @@ struct TrackingControllerOptions {
 
 /// @throws std::invalid_argument naming the option.
 void validate(const TrackingControllerOptions& o);
+
+/// What triggers a replan at a given point of the plan (TrackingControllerOptions).
+struct ReplanThresholds {
+  double position_error_m = 0.0;
+  double altitude_error_m = 0.0;
+  double interval_s = 0.0;
+};
 
 /// A plan the controller asks for.
 struct ReplanRequest {
@@ -99,12 +114,14 @@ class TrackingController {
   TrackingOutput update(double t, const State& x);
 
   /// lqr_replan only: a request when the error at (t, x) exceeds a threshold or `forced_reason` is
-  /// set, nothing is pending, the last request is min_replan_interval_s old and enough of the plan
-  /// remains. Without a plan (and in every mode) it asks for the first plan, from x, at t.
+  /// set, nothing is pending, the last request is old enough and enough of the plan remains
+  /// (replanThresholds). Without a plan (and in every mode) it asks for the first plan, from x, at t.
   std::optional<ReplanRequest> replanRequest(double t, const State& x, const std::string& forced_reason = "");
   /// The answer to request `id`: a plan (adopted to start at the request's start time) or nullptr
   /// for a failure. Returns false (and counts a failure) if the plan was rejected or is missing.
   bool completeReplan(int id, const Trajectory* plan, std::string* why = nullptr);
+  /// The thresholds with remaining_s of the current plan left at the new plan's start.
+  ReplanThresholds replanThresholds(double remaining_s) const;
   /// A request is outstanding and its start time has come (a lockstep loop may wait here).
   bool waitingForReplan(double t) const;
   const std::optional<ReplanRequest>& outstanding() const { return outstanding_; }

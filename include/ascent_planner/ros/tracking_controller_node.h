@@ -28,8 +28,10 @@ namespace ascent_planner {
 ///   ~config_file, ~scenarios_file, ~scenario (case2): the model, the bounds and the requests
 ///   ~controller (lqr_replan): open_loop | lqr | lqr_replan
 ///   ~state_scale [6], ~control_scale [3], ~terminal_weight_s: LqrWeights (SI units, radians)
-///   ~replan_position_error, ~replan_altitude_error (m), ~replan_lead_time, ~min_replan_interval,
-///   ~min_replan_horizon, ~blend_time (s): TrackingControllerOptions
+///   ~replan_position_error, ~replan_altitude_error (m), ~min_replan_interval (s),
+///   ~final_approach (s), ~final_position_error, ~final_altitude_error (m), ~final_replan_interval,
+///   ~min_replan_horizon, ~replan_lead_time, ~blend_time (s), ~feedback_position_limit,
+///   ~feedback_altitude_limit (m): TrackingControllerOptions
 ///   ~lockstep (true): when a replan is due to start and has not arrived, answer no state until it
 ///     does (a lockstep simulator then waits, so results do not depend on the planner's speed)
 ///   ~plan_on_start (true): ask for the first plan from the first state
@@ -70,8 +72,9 @@ class TrackingControllerNode {
   ros::WallTime last_state_wall_;
   bool state_lost_reported_ = false;
   std::optional<ControlCommand> last_command_;
-  std::string wind_ = "";             ///< "" (the scenario's) or "current" after a ~wind_profile
-  std::string forced_replan_reason_;  ///< set by a new wind profile until a request goes out
+  std::optional<TrackingOutput> last_output_;  ///< reported while a state waits for a replan
+  std::string wind_ = "";                      ///< "" (the scenario's) or "current" after a ~wind_profile
+  std::string forced_replan_reason_;           ///< set by a new wind profile until a request goes out
   std::string last_event_;
   bool first_plan_failed_ = false;
 };

@@ -44,6 +44,10 @@ void validate(const TrackingControllerOptions& o) {
   non_negative(o.replan_lead_time_s, "replan_lead_time_s");
   non_negative(o.min_replan_interval_s, "min_replan_interval_s");
   non_negative(o.min_replan_horizon_s, "min_replan_horizon_s");
+  non_negative(o.final_approach_s, "final_approach_s");
+  positive(o.final_position_error_m, "final_position_error_m");
+  positive(o.final_altitude_error_m, "final_altitude_error_m");
+  non_negative(o.final_replan_interval_s, "final_replan_interval_s");
   non_negative(o.blend_time_s, "blend_time_s");
   non_negative(o.feedback_position_limit_m, "feedback_position_limit_m");
   non_negative(o.feedback_altitude_limit_m, "feedback_altitude_limit_m");
@@ -139,28 +143,43 @@ State TrackingController::plannable(State x) const {
   return x;
 }
 
+ReplanThresholds TrackingController::replanThresholds(double remaining_s) const {
+  const TrackingControllerOptions& o = options_;
+  const double f = o.final_approach_s > 0.0 ? std::clamp(remaining_s / o.final_approach_s, 0.0, 1.0) : 1.0;
+  ReplanThresholds r;
+  r.position_error_m = o.final_position_error_m + f * (o.replan_position_error_m - o.final_position_error_m);
+  r.altitude_error_m = o.final_altitude_error_m + f * (o.replan_altitude_error_m - o.final_altitude_error_m);
+  r.interval_s = o.final_replan_interval_s + f * (o.min_replan_interval_s - o.final_replan_interval_s);
+  return r;
+}
+
 std::optional<ReplanRequest> TrackingController::replanRequest(double t, const State& x,
                                                                const std::string& forced_reason) {
   if (outstanding_ || pending_) return std::nullopt;
-  if (last_request_time_ && t - *last_request_time_ < options_.min_replan_interval_s) {
-    if (forced_reason.empty() || !current_) return std::nullopt;  // a forced replan ignores the interval
-  }
   ReplanRequest r;
   if (!current_) {
+    // The first plan; after a failure not again within the cruise interval (a lockstep clock that
+    // waits for it does not move, so a failed first plan is not retried there).
+    if (last_request_time_ && t - *last_request_time_ < options_.min_replan_interval_s) return std::nullopt;
     r.start_time_s = t;
     r.initial_state = plannable(x);
     r.reason = "first plan";
   } else {
     if (options_.mode != TrackingMode::kLqrReplan) return std::nullopt;
     const double start = t + options_.replan_lead_time_s;
-    if (current_->duration() - (start - current_start_) < options_.min_replan_horizon_s) return std::nullopt;
+    const double remaining = current_->duration() - (start - current_start_);
+    if (remaining < options_.min_replan_horizon_s) return std::nullopt;
+    const ReplanThresholds th = replanThresholds(remaining);
+    const bool recent = last_request_time_ && t - *last_request_time_ < th.interval_s;
     const State e = trackingError(x, current_->reference(t - current_start_));
     const double horizontal = std::hypot(e(kNorth), e(kEast));
     if (!forced_reason.empty())
-      r.reason = forced_reason;
-    else if (horizontal > options_.replan_position_error_m)
+      r.reason = forced_reason;  // a forced replan ignores the interval
+    else if (recent)
+      return std::nullopt;
+    else if (horizontal > th.position_error_m)
       r.reason = "position error " + std::to_string(static_cast<int>(horizontal)) + " m";
-    else if (std::abs(e(kAltitude)) > options_.replan_altitude_error_m)
+    else if (std::abs(e(kAltitude)) > th.altitude_error_m)
       r.reason = "altitude error " + std::to_string(static_cast<int>(e(kAltitude))) + " m";
     else
       return std::nullopt;
