@@ -66,6 +66,7 @@ target_sources(ascent_planner_core PRIVATE
   src/core/control/control_limits.cpp
   src/core/control/tracking_lqr.cpp
   src/core/control/tracking_controller.cpp
+  src/core/control/wind_estimator.cpp
   src/core/sim/sim_wind.cpp
   src/core/sim/airship_simulator.cpp
   src/core/sim/flight_outcome.cpp)

@@ -11,6 +11,7 @@
 #include "ascent_planner/control/control_limits.h"
 #include "ascent_planner/control/tracking_controller.h"
 #include "ascent_planner/control/tracking_lqr.h"
+#include "ascent_planner/control/wind_estimator.h"
 #include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/dynamics/rk4_integrator.h"
 #include "ascent_planner/dynamics/simulation.h"
@@ -379,6 +380,39 @@ TEST(TrackingController, SwitchesPlansWithoutAJumpInTheCommands) {
   EXPECT_GT(jump, 0.2);  // without the blend the new feed-forward jumps in
   EXPECT_LT(blended, 0.25 * jump);
   EXPECT_LT(blended, 0.05);
+}
+
+// The replans' wind: measured where the airship has flown, the prior elsewhere, and the CSV the
+// planner reads back.
+TEST(WindEstimator, KnowsTheLevelsFlownAndFadesToThePriorAbove) {
+  const WindModelPtr prior = makeWind(test::defaultConfig().wind, "jet_stream");
+  WindEstimator est(prior, 250.0, 2000.0);
+  EXPECT_TRUE(est.empty());
+  for (double h = 0.0; h < 5000.0; h += 5.0) {  // a climb to 5 km in the jet x1.2
+    const WindSample w = prior->at(h);
+    est.add(h, 1.2 * w.east_mps, 1.2 * w.north_mps);
+  }
+  est.add(100.0, NAN, 0.0);  // ignored
+  const WindProfileData p = est.profile(0.0, 26000.0, "estimated");
+  ASSERT_EQ(p.altitude_m.size(), 105u);  // bin centres 125 m ... 26125 m
+  for (std::size_t i = 0; i < p.altitude_m.size(); ++i) {
+    const double h = p.altitude_m[i];
+    const WindSample w = prior->at(h);
+    if (h < 5000.0) {  // a bin's mean is its centre's value to within the profile's curvature
+      EXPECT_NEAR(p.east_mps[i], 1.2 * w.east_mps, 0.05) << h;
+      EXPECT_NEAR(p.north_mps[i], 1.2 * w.north_mps, 0.05) << h;
+    } else if (h > 4875.0 + 2000.0) {
+      EXPECT_DOUBLE_EQ(p.east_mps[i], w.east_mps) << h;  // faded out: the prior
+    }
+  }
+  const WindSample top = prior->at(4875.0), above = prior->at(5125.0);  // just above: most of the offset
+  EXPECT_NEAR(p.east_mps[20] - above.east_mps, (1.0 - 250.0 / 2000.0) * 0.2 * top.east_mps, 0.05);
+  const std::string path = ::testing::TempDir() + "/estimated_wind.csv";
+  writeWindProfileCsv(path, p);
+  const LoadedWindProfile back = loadWindProfile(path);
+  ASSERT_EQ(back.wind.altitude_m.size(), p.altitude_m.size());
+  EXPECT_NEAR(back.wind.east_mps[7], p.east_mps[7], 1e-9);
+  EXPECT_THROW(WindEstimator(nullptr), std::invalid_argument);
 }
 
 TEST(SimWind, ScalesValuesAndDerivatives) {

@@ -1,7 +1,11 @@
 #include "ascent_planner/ros/tracking_controller_node.h"
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <stdexcept>
+
+#include <unistd.h>
 
 #include "ascent_planner/FeedbackGains.h"
 #include "ascent_planner/TrackingStatus.h"
@@ -13,6 +17,9 @@ namespace ascent_planner {
 
 namespace {
 std::string packageConfigDir() { return ASCENT_DEFAULT_CONFIG_DIR; }
+
+/// Simulated seconds between two rebuilds of the wind estimate (a level flown is known thereafter).
+constexpr double kWindRefreshPeriodS = 60.0;
 
 template <int N>
 Eigen::Matrix<double, N, 1> vectorParam(ros::NodeHandle& pnh, const std::string& name,
@@ -57,6 +64,12 @@ TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHand
   frame_id_ = pnh_.param<std::string>("frame_id", "map");
 
   base_model_ = std::make_shared<AirshipDynamics>(config_.model, makeWind(config_.wind, scenario_.wind));
+  estimate_wind_ = pnh_.param("estimate_wind", true);
+  estimator_ = std::make_unique<WindEstimator>(base_model_->windPtr(), pnh_.param("wind_bin", 250.0));
+  wind_file_ = pnh_.param<std::string>(
+      "wind_file", (std::filesystem::temp_directory_path() /
+                    ("ascent_tracking_wind_" + std::to_string(static_cast<long>(::getpid())) + ".csv"))
+                       .string());
   controller_ = std::make_unique<TrackingController>(base_model_, scenario_, options_);
   PlannerClient::Settings ps;
   ps.service = pnh_.param<std::string>("planner_service", "/plan_ascent");
@@ -76,16 +89,38 @@ TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHand
                                           << (lockstep_ ? "on" : "off"));
 }
 
+TrackingControllerNode::~TrackingControllerNode() { std::remove(wind_file_.c_str()); }
+
+void TrackingControllerNode::refreshWindEstimate(double t) {
+  if (!estimate_wind_ || estimator_->empty() || options_.mode != TrackingMode::kLqrReplan) return;
+  if (estimated_profile_ && t - estimated_at_ < kWindRefreshPeriodS) return;
+  // What the airship measured on the way, the prior elsewhere: the next plan is made in it, and its
+  // gains and the lead-time prediction use it too.
+  estimated_profile_ = estimator_->profile(0.0, scenario_.bounds.altitude_max_m + 2000.0, "estimated");
+  estimated_at_ = t;
+  const WindProfileData& p = *estimated_profile_;
+  controller_->setModel(std::make_shared<AirshipDynamics>(
+      base_model_->withWind(std::make_shared<TabulatedWind>(p.name, p.altitude_m, p.east_mps, p.north_mps))));
+}
+
+std::string TrackingControllerNode::requestWind() {
+  if (!estimated_profile_) return wind_;
+  writeWindProfileCsv(wind_file_, *estimated_profile_);  // one request at a time: the last one was read
+  return "file:" + wind_file_;
+}
+
 void TrackingControllerNode::onWindProfile(const WindProfile::ConstPtr& m) {
   std::shared_ptr<const AirshipDynamics> model;
   try {
     auto wind = std::make_shared<TabulatedWind>("current", m->altitude, m->wind_east, m->wind_north);
     model = std::make_shared<AirshipDynamics>(base_model_->withWind(wind));
+    estimator_->setPrior(wind);
   } catch (const std::exception& e) {
     ROS_ERROR_STREAM("wind_profile from '" << m->source << "' rejected: " << e.what() << "; the previous wind stays");
     return;
   }
   controller_->setModel(model);
+  estimated_profile_.reset();     // rebuilt on the new prior at the next update
   planner_wind_pub_.publish(*m);  // the planner's 'current' profile
   wind_ = "current";
   forced_replan_reason_ = "new wind profile from '" + m->source + "'";
@@ -153,6 +188,7 @@ void TrackingControllerNode::onState(const AirshipState::ConstPtr& m) {
   }
   last_state_ = m;
   last_state_answered_ = m->flight_ended;  // the end of the flight needs no answer
+  if (!m->flight_ended) estimator_->add(m->altitude, m->wind_east, m->wind_north);
   serve();
 }
 
@@ -180,8 +216,9 @@ void TrackingControllerNode::serve() {
   const TrackingOutput out = controller_->update(t, x);
   last_output_ = out;
   if (!out.finished && !planner_->busy()) {
+    refreshWindEstimate(t);
     if (std::optional<ReplanRequest> r = controller_->replanRequest(t, x, forced_replan_reason_)) {
-      planner_->request(*r, wind_, hold_wind_);
+      planner_->request(*r, requestWind(), hold_wind_);
       forced_replan_reason_.clear();
       last_event_ = "replan " + std::to_string(r->id) + " requested at t = " + std::to_string(t) + " s (" + r->reason +
                     "), to start at t = " + std::to_string(r->start_time_s) + " s";

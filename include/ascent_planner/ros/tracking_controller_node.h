@@ -13,6 +13,7 @@
 #include "ascent_planner/ControlCommand.h"
 #include "ascent_planner/WindProfile.h"
 #include "ascent_planner/control/tracking_controller.h"
+#include "ascent_planner/control/wind_estimator.h"
 #include "ascent_planner/io/config_loader.h"
 #include "ascent_planner/problem/scenario.h"
 #include "ascent_planner/ros/planner_client.h"
@@ -36,10 +37,14 @@ namespace ascent_planner {
 ///     does (a lockstep simulator then waits, so results do not depend on the planner's speed)
 ///   ~plan_on_start (true): ask for the first plan from the first state
 ///   ~state_timeout (2 s wall): after this without a state, hold (re-send) the last command and say so
+///   ~estimate_wind (true): replans are made in the wind measured along the flight (the state's
+///     wind, binned every ~wind_bin m, 250) blended into the prior (the scenario's wind or the last
+///     ~wind_profile), written to ~wind_file (a CSV in the temp directory) and requested as file:
 ///   ~planner_service (/plan_ascent), ~planner_wind_topic (/ascent_planner/wind_profile), ~hold_wind
 class TrackingControllerNode {
  public:
   TrackingControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~TrackingControllerNode();
 
  private:
   void onState(const AirshipState::ConstPtr& m);
@@ -51,6 +56,10 @@ class TrackingControllerNode {
   void serve();
   void adopt(const Trajectory& plan, double start_time_s, const std::string& origin);
   void publishStatus(const ros::Time& stamp, const TrackingOutput* out);
+  /// Rebuilds the wind estimate and the controller's model from it (at most once a minute).
+  void refreshWindEstimate(double t);
+  /// The wind of the next request: file:<~wind_file> with the estimate, else "" or "current".
+  std::string requestWind();
 
   ros::NodeHandle nh_, pnh_;
   PlannerConfig config_;
@@ -74,6 +83,11 @@ class TrackingControllerNode {
   std::optional<ControlCommand> last_command_;
   std::optional<TrackingOutput> last_output_;  ///< reported while a state waits for a replan
   std::string wind_ = "";                      ///< "" (the scenario's) or "current" after a ~wind_profile
+  std::unique_ptr<WindEstimator> estimator_;
+  bool estimate_wind_ = true;
+  std::string wind_file_;
+  std::optional<WindProfileData> estimated_profile_;
+  double estimated_at_ = 0.0;
   std::string forced_replan_reason_;           ///< set by a new wind profile until a request goes out
   std::string last_event_;
   bool first_plan_failed_ = false;

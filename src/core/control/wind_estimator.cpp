@@ -1,0 +1,72 @@
+#include "ascent_planner/control/wind_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <stdexcept>
+
+#include "ascent_planner/io/input_error.h"
+
+namespace ascent_planner {
+
+WindEstimator::WindEstimator(WindModelPtr prior, double bin_m, double fade_m)
+    : prior_(std::move(prior)), bin_m_(bin_m), fade_m_(fade_m) {
+  if (!prior_) throw std::invalid_argument("WindEstimator: no prior wind");
+  if (!(bin_m_ > 0.0 && std::isfinite(bin_m_))) throw std::invalid_argument("WindEstimator: bin must be positive");
+  if (!(fade_m_ > 0.0 && std::isfinite(fade_m_))) throw std::invalid_argument("WindEstimator: fade must be positive");
+}
+
+void WindEstimator::setPrior(WindModelPtr prior) {
+  if (!prior) throw std::invalid_argument("WindEstimator: no prior wind");
+  prior_ = std::move(prior);
+}
+
+void WindEstimator::add(double h, double east, double north) {
+  if (!std::isfinite(h) || !std::isfinite(east) || !std::isfinite(north)) return;
+  Bin& b = bins_[static_cast<long>(std::floor(h / bin_m_))];
+  ++b.count;
+  b.east += (east - b.east) / b.count;  // running mean
+  b.north += (north - b.north) / b.count;
+}
+
+WindProfileData WindEstimator::profile(double h0, double h1, const std::string& name) const {
+  WindProfileData p;
+  p.name = name;
+  const long k0 = static_cast<long>(std::floor(h0 / bin_m_)), k1 = static_cast<long>(std::ceil(h1 / bin_m_));
+  for (long k = k0; k <= k1; ++k) {
+    const double h = (k + 0.5) * bin_m_;
+    const WindSample w = prior_->at(h);
+    double east = w.east_mps, north = w.north_mps;
+    const auto it = bins_.find(k);
+    if (it != bins_.end()) {
+      east = it->second.east;
+      north = it->second.north;
+    } else if (!bins_.empty()) {  // the nearest measured bin's offset, fading with distance
+      auto above = bins_.lower_bound(k);
+      auto nearest = above;
+      if (above == bins_.end() || (above != bins_.begin() && k - std::prev(above)->first < above->first - k))
+        nearest = std::prev(above);
+      const double hn = (nearest->first + 0.5) * bin_m_;
+      const double weight = std::max(0.0, 1.0 - std::abs(h - hn) / fade_m_);
+      const WindSample wn = prior_->at(hn);
+      east += weight * (nearest->second.east - wn.east_mps);
+      north += weight * (nearest->second.north - wn.north_mps);
+    }
+    p.altitude_m.push_back(h);
+    p.east_mps.push_back(east);
+    p.north_mps.push_back(north);
+  }
+  return p;
+}
+
+void writeWindProfileCsv(const std::string& path, const WindProfileData& p) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path + ": cannot open for writing");
+  f << "altitude_m,wind_east_mps,wind_north_mps\n" << std::setprecision(10);
+  for (std::size_t i = 0; i < p.altitude_m.size(); ++i)
+    f << p.altitude_m[i] << ',' << p.east_mps[i] << ',' << p.north_mps[i] << '\n';
+  if (!f) throw InputError(path + ": write failed");
+}
+
+}  // namespace ascent_planner
