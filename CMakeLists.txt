@@ -158,7 +158,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Closed loop (issue 12), with their own master: the simulator and the controller alone (fast), and
   # the whole loop with the planner (slow today: every replan waits for a 35-90 s solve).
-  foreach(t airship_sim tracking_controller closed_loop)
+  foreach(t airship_sim tracking_controller tracking_controller_replan closed_loop)
     if(t STREQUAL "closed_loop")
       set(src test/test_closed_loop.cpp)
     else()

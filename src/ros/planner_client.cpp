@@ -11,6 +11,12 @@ namespace ascent_planner {
 PlannerClient::PlannerClient(ros::NodeHandle& nh, const Settings& settings) : settings_(settings) {
   client_ = nh.serviceClient<PlanAscent>(settings_.service);
   plan_sub_ = nh.subscribe(settings_.plan_topic, 2, &PlannerClient::onPlan, this);
+  wind_pub_ = nh.advertise<WindProfile>(settings_.wind_topic, 1, true);
+}
+
+void PlannerClient::publishWindProfile(const WindProfile& m) {
+  wind_pub_.publish(m);
+  profile_published_ = true;
 }
 
 PlannerClient::~PlannerClient() {
@@ -27,7 +33,7 @@ bool PlannerClient::busy() const {
   return running_;
 }
 
-bool PlannerClient::request(const ReplanRequest& r, const std::string& wind, bool hold_wind) {
+bool PlannerClient::request(const ReplanRequest& r, const std::string& wind_file, bool hold_wind) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (running_) return false;
@@ -38,7 +44,8 @@ bool PlannerClient::request(const ReplanRequest& r, const std::string& wind, boo
   PlanAscent srv;
   srv.request.scenario = settings_.scenario;
   srv.request.nodes = -1;  // the planner node's defaults for nodes, steps and the time limit
-  srv.request.wind = wind;
+  // PlanAscent's wind: a file the planner reads, its ~wind_profile ('current') or the scenario's ("").
+  srv.request.wind = !wind_file.empty() ? "file:" + wind_file : profile_published_ ? "current" : "";
   srv.request.hold_wind = hold_wind;
   srv.request.use_initial_state = true;
   const State& x = r.initial_state;

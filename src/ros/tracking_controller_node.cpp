@@ -74,13 +74,12 @@ TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHand
   PlannerClient::Settings ps;
   ps.service = pnh_.param<std::string>("planner_service", "/plan_ascent");
   ps.scenario = scenario_.name;
+  ps.wind_topic = pnh_.param<std::string>("planner_wind_topic", ps.wind_topic);
   planner_ = std::make_unique<PlannerClient>(nh_, ps);
 
   command_pub_ = pnh_.advertise<ControlCommand>("command", 10);
   gains_pub_ = pnh_.advertise<FeedbackGains>("feedback_gains", 1, true);
   status_pub_ = pnh_.advertise<TrackingStatus>("status", 10);
-  planner_wind_pub_ = nh_.advertise<WindProfile>(
-      pnh_.param<std::string>("planner_wind_topic", "/ascent_planner/wind_profile"), 1, true);
   state_sub_ = nh_.subscribe("state", 10, &TrackingControllerNode::onState, this);
   wind_sub_ = pnh_.subscribe("wind_profile", 1, &TrackingControllerNode::onWindProfile, this);
   timer_ = nh_.createWallTimer(ros::WallDuration(0.05), &TrackingControllerNode::onTimer, this);
@@ -103,10 +102,10 @@ void TrackingControllerNode::refreshWindEstimate(double t) {
       base_model_->withWind(std::make_shared<TabulatedWind>(p.name, p.altitude_m, p.east_mps, p.north_mps))));
 }
 
-std::string TrackingControllerNode::requestWind() {
-  if (!estimated_profile_) return wind_;
+std::string TrackingControllerNode::requestWindFile() {
+  if (!estimated_profile_) return "";
   writeWindProfileCsv(wind_file_, *estimated_profile_);  // one request at a time: the last one was read
-  return "file:" + wind_file_;
+  return wind_file_;
 }
 
 void TrackingControllerNode::onWindProfile(const WindProfile::ConstPtr& m) {
@@ -120,9 +119,8 @@ void TrackingControllerNode::onWindProfile(const WindProfile::ConstPtr& m) {
     return;
   }
   controller_->setModel(model);
-  estimated_profile_.reset();     // rebuilt on the new prior at the next update
-  planner_wind_pub_.publish(*m);  // the planner's 'current' profile
-  wind_ = "current";
+  estimated_profile_.reset();        // rebuilt on the new prior at the next update
+  planner_->publishWindProfile(*m);  // requests without an estimate use it
   forced_replan_reason_ = "new wind profile from '" + m->source + "'";
   last_event_ = forced_replan_reason_;
   ROS_INFO_STREAM("tracking_controller: " << forced_replan_reason_ << " (" << m->altitude.size()
@@ -201,7 +199,7 @@ void TrackingControllerNode::serve() {
   if (!controller_->hasPlan()) {
     if (plan_on_start_ && !first_plan_failed_ && !planner_->busy()) {
       if (std::optional<ReplanRequest> r = controller_->replanRequest(t, x)) {
-        planner_->request(*r, wind_, hold_wind_);
+        planner_->request(*r, "", hold_wind_);
         last_event_ = "first plan requested from t = " + std::to_string(t) + " s";
         ROS_INFO_STREAM("tracking_controller: " << last_event_);
       }
@@ -218,7 +216,7 @@ void TrackingControllerNode::serve() {
   if (!out.finished && !planner_->busy()) {
     refreshWindEstimate(t);
     if (std::optional<ReplanRequest> r = controller_->replanRequest(t, x, forced_replan_reason_)) {
-      planner_->request(*r, requestWind(), hold_wind_);
+      planner_->request(*r, requestWindFile(), hold_wind_);
       forced_replan_reason_.clear();
       last_event_ = "replan " + std::to_string(r->id) + " requested at t = " + std::to_string(t) + " s (" + r->reason +
                     "), to start at t = " + std::to_string(r->start_time_s) + " s";

@@ -14,7 +14,8 @@
 ///     blend_time_s, so the command is continuous across the switch. A plan that arrives after t_s
 ///     is flown from its time t - t_s (the LQR absorbs the offset); a lockstep simulator can
 ///     instead hold its clock while waitingForReplan() (results then do not depend on how fast the
-///     planner is).
+///     planner is). A switch while a blend is still running blends from the plan flown last only;
+///     replans are at least final_replan_interval_s (120 s) apart, longer than the blend (60 s).
 #pragma once
 
 #include <memory>

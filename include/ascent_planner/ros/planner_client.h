@@ -14,6 +14,7 @@
 #include <ros/ros.h>
 
 #include "ascent_planner/PlanTrajectory.h"
+#include "ascent_planner/WindProfile.h"
 #include "ascent_planner/control/tracking_controller.h"
 #include "ascent_planner/dynamics/trajectory.h"
 
@@ -22,10 +23,11 @@ namespace ascent_planner {
 class PlannerClient {
  public:
   struct Settings {
-    std::string service = "/plan_ascent";  ///< PlanAscent service
-    std::string plan_topic = "plan";       ///< latched PlanTrajectory topic (remapped)
-    std::string scenario;                  ///< scenario of every request
-    double wait_for_service_s = 30.0;      ///< wall time for the service to appear
+    std::string service = "/plan_ascent";                     ///< PlanAscent service
+    std::string plan_topic = "plan";                          ///< latched PlanTrajectory topic (remapped)
+    std::string wind_topic = "/ascent_planner/wind_profile";  ///< the planner's WindProfile input
+    std::string scenario;                                     ///< scenario of every request
+    double wait_for_service_s = 30.0;                         ///< wall time for the service to appear
   };
   /// The answer to one request.
   struct Answer {
@@ -46,9 +48,12 @@ class PlannerClient {
   PlannerClient(const PlannerClient&) = delete;
   PlannerClient& operator=(const PlannerClient&) = delete;
 
-  /// Starts solving `r` in a worker thread; `wind` "" (the scenario's) or "current" (the profile
-  /// last published on the planner's wind topic). False if a request is still running.
-  bool request(const ReplanRequest& r, const std::string& wind, bool hold_wind);
+  /// Starts solving `r` in a worker thread, in the wind of `wind_file` (a CSV profile, read by the
+  /// planner) if given, else in the profile last given to publishWindProfile, else in the
+  /// scenario's. False if a request is still running.
+  bool request(const ReplanRequest& r, const std::string& wind_file, bool hold_wind);
+  /// Gives the planner a wind profile (its ~wind_profile); later requests without a file use it.
+  void publishWindProfile(const WindProfile& m);
   bool busy() const;
   /// The answer, once, when the worker is done; never blocks.
   std::optional<Answer> takeAnswer();
@@ -62,6 +67,8 @@ class PlannerClient {
   Settings settings_;
   ros::ServiceClient client_;
   ros::Subscriber plan_sub_;
+  ros::Publisher wind_pub_;
+  bool profile_published_ = false;
   mutable std::mutex mutex_;
   std::thread worker_;
   bool running_ = false;

@@ -40,7 +40,8 @@ namespace ascent_planner {
 ///   ~estimate_wind (true): replans are made in the wind measured along the flight (the state's
 ///     wind, binned every ~wind_bin m, 250) blended into the prior (the scenario's wind or the last
 ///     ~wind_profile), written to ~wind_file (a CSV in the temp directory) and requested as file:
-///   ~planner_service (/plan_ascent), ~planner_wind_topic (/ascent_planner/wind_profile), ~hold_wind
+///   ~planner_service (/plan_ascent), ~planner_wind_topic (/ascent_planner/wind_profile), ~hold_wind:
+///     PlannerClient's settings
 class TrackingControllerNode {
  public:
   TrackingControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
@@ -58,8 +59,8 @@ class TrackingControllerNode {
   void publishStatus(const ros::Time& stamp, const TrackingOutput* out);
   /// Rebuilds the wind estimate and the controller's model from it (at most once a minute).
   void refreshWindEstimate(double t);
-  /// The wind of the next request: file:<~wind_file> with the estimate, else "" or "current".
-  std::string requestWind();
+  /// The wind file of the next request (the estimate written to ~wind_file), or "" without one.
+  std::string requestWindFile();
 
   ros::NodeHandle nh_, pnh_;
   PlannerConfig config_;
@@ -73,7 +74,7 @@ class TrackingControllerNode {
   std::string frame_id_;
 
   ros::Subscriber state_sub_, wind_sub_;
-  ros::Publisher command_pub_, gains_pub_, status_pub_, planner_wind_pub_;
+  ros::Publisher command_pub_, gains_pub_, status_pub_;
   ros::WallTimer timer_;
 
   AirshipState::ConstPtr last_state_;
@@ -82,13 +83,12 @@ class TrackingControllerNode {
   bool state_lost_reported_ = false;
   std::optional<ControlCommand> last_command_;
   std::optional<TrackingOutput> last_output_;  ///< reported while a state waits for a replan
-  std::string wind_ = "";                      ///< "" (the scenario's) or "current" after a ~wind_profile
   std::unique_ptr<WindEstimator> estimator_;
   bool estimate_wind_ = true;
   std::string wind_file_;
   std::optional<WindProfileData> estimated_profile_;
   double estimated_at_ = 0.0;
-  std::string forced_replan_reason_;           ///< set by a new wind profile until a request goes out
+  std::string forced_replan_reason_;  ///< set by a new wind profile until a request goes out
   std::string last_event_;
   bool first_plan_failed_ = false;
 };
