@@ -27,6 +27,7 @@
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <depend>tf2_ros</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>eigen</depend>
   <depend>nlopt</depend>
   <depend>coinor-libipopt-dev</depend>

@@ -34,6 +34,9 @@ constexpr int kMaxStageIterations = 400;
 /// 0.1 rad: 1 is kilometres off) above which a
 /// failed coarse solve counts as infeasible rather than numerically stuck near a solution.
 constexpr double kInfeasibleViolation = 1.0;
+/// Scaled violation (0.1: a kilometre, 1 m/s, 0.01 rad) below which an unconverged coarse point
+/// is a better start for the requested grid than the guess.
+constexpr double kNearFeasibleViolation = 0.1;
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
 constexpr double kKktTolerance = 1e-3;
 /// Steps per control interval of the coarse first solve: a fifth of the requested ones, but at
@@ -349,7 +352,9 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
             << "); constraints held at their bounds: " << held;
         return finish(PlanStatus::kNotConverged, msg.str());
       }
-      if (coarse->solver.converged()) {
+      // Converged, or stopped near feasible (an iteration limit, a stalled line search): the
+      // requested grid starts from that point and its multipliers, far closer than the guess.
+      if (coarse->solver.converged() || coarse->solver.max_violation <= kNearFeasibleViolation) {
         const MultipleShooting& nc = *coarse->nlp;
         start = {nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z)};
       } else {
@@ -363,8 +368,14 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     const double kkt = checkOptimality(*solved.nlp, sr.z, &sr).stationarity;
     // The plan: refined onto the finer grid when asked and when the polish reaches the
     // tolerance, else the solved grid (first polished there, on the model itself).
+    // An iteration limit, or a stalled line search, near a feasible point still gives a plan when
+    // the polish makes it feasible and the verifier passes it: returned with its solver status and
+    // first-order residual (not proven optimal: `first_order_optimal` says whether it is).
+    const bool usable = sr.converged() ||
+                        ((sr.status == SolverStatus::kIterationLimit || sr.status == SolverStatus::kNumericalFailure) &&
+                         sr.max_violation <= kNearFeasibleViolation);
     bool recorded = false;
-    if (sr.converged() && opt.refine_steps_factor > 1) {
+    if (usable && opt.refine_steps_factor > 1) {
       if (auto fine = refinePhase(c, solved, opt.refine_steps_factor)) {
         recordPlan(c, *fine->first.nlp, fine->first.z, kkt, std::move(fine->second));
         recorded = true;
@@ -378,7 +389,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     msg << toString(sr.status) << " (" << sr.detail << "); " << res.verification.summary() << "; first-order residual "
         << kkt;
     PlanStatus status = statusOf(sr.status);
-    if (status == PlanStatus::kSuccess && !res.verification.ok()) status = PlanStatus::kVerificationFailed;
+    if (sr.converged() && !res.verification.ok()) status = PlanStatus::kVerificationFailed;
+    if (usable && res.verification.ok()) status = PlanStatus::kSuccess;
     return finish(status, msg.str());
   } catch (const std::exception& e) {
     res.solver_status = SolverStatus::kEvaluationError;
