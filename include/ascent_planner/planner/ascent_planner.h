@@ -38,7 +38,8 @@ struct PlanOptions {
   bool exact_hessian = true;
   VerificationTolerances tolerances;
   /// A warm start (e.g. the previous plan shifted to the new start when replanning); otherwise
-  /// the guidance-law guess of initial_guess.h.
+  /// the guidance-law guess of initial_guess.h. A warm-started plan that fails is planned again
+  /// from the guess in the time left (its stages reported with a `warm_` prefix).
   std::optional<WarmStart> warm_start;
   /// Progress of every major iteration; return false to cancel the plan.
   std::function<bool(const IterationInfo&)> on_iteration;

@@ -30,6 +30,8 @@ constexpr double kPolishTolerance = 1e-9;
 /// (docs/BENCHMARKS.md); an infeasible one (an airspace the jet stream must leave) ends here, in a
 /// few seconds, with the constraints that could not be met named.
 constexpr int kMaxStageIterations = 400;
+/// Iterations of a warm-started solve (a mid-flight replan from the previous plan) at most.
+constexpr int kMaxWarmIterations = 150;
 /// Scaled constraint violation (the transcription scales positions by 10 km, V by 10 m/s, gamma by
 /// 0.1 rad: 1 is kilometres off) above which a
 /// failed coarse solve counts as infeasible rather than numerically stuck near a solution.
@@ -92,7 +94,9 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   }
   SolverOptions so;
   so.max_time_s = std::max(0.05, c.remaining());
-  so.max_iterations = kMaxStageIterations;
+  // A warm start without multipliers that needs more than a few dozen iterations is not near
+  // the new solution (e.g. the wind changed): better to fail over to the guess early.
+  so.max_iterations = earlier || !c.options.warm_start ? kMaxStageIterations : kMaxWarmIterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
@@ -295,7 +299,8 @@ void validate(const PlanOptions& o) {
   require(checkMaxSolveTime(o.max_time_s), "max_solve_time");
 }
 
-PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+namespace {
+PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
   const auto t0 = Clock::now();
   PlanResult res;
   res.scenario = scenario;
@@ -325,8 +330,9 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
       start = {g.controls, g.flown};
     }
     const int spi = (opt.min_total_steps + opt.nodes - 2) / (opt.nodes - 1);
-    // A cold Ipopt start first converges on a grid a fifth as fine (each iteration a fifth of the
-    // cost), then the requested grid starts from that point and its multipliers.
+    // Ipopt first converges on a grid a fifth as fine, from the guess or the warm start (each
+    // iteration a fifth of the
+    // cost, and multipliers to start the requested grid with), then the requested grid.
     std::optional<PhaseResult> coarse;
     const int spi_coarse = std::max(kCoarseMinSteps, spi / kCoarseDivisor);
     if (opt.backend == SolverBackend::kIpopt && !opt.warm_start && spi_coarse < spi) {
@@ -396,6 +402,31 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     res.solver_status = SolverStatus::kEvaluationError;
     return finish(PlanStatus::kNotConverged, std::string("planning failed: ") + e.what());
   }
+}
+
+}  // namespace
+
+PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+  PlanResult r = planOnce(model, scenario, opt);
+  // A warm start that led nowhere (an old plan in a wind that has changed, from a state far off
+  // it) is no reason to fail: the cold start from the guidance law gets the time that is left.
+  const bool retry = opt.warm_start &&
+                     (r.status == PlanStatus::kNotConverged || r.status == PlanStatus::kVerificationFailed) &&
+                     opt.max_time_s - r.solve_time_s > 1.0;
+  if (!retry) return r;
+  PlanOptions cold = opt;
+  cold.warm_start.reset();
+  cold.max_time_s = opt.max_time_s - r.solve_time_s;
+  PlanResult c = planOnce(model, scenario, cold);
+  std::vector<StageReport> stages;
+  for (StageReport s : r.stages) stages.push_back((s.name = "warm_" + s.name, s));
+  stages.insert(stages.end(), c.stages.begin(), c.stages.end());
+  c.stages = std::move(stages);
+  c.iterations += r.iterations;
+  c.evaluations += r.evaluations;
+  c.solve_time_s += r.solve_time_s;
+  c.message = "from the guess after the warm start failed (" + std::string(toString(r.status)) + "): " + c.message;
+  return c;
 }
 
 std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from) {
