@@ -438,7 +438,8 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) {
       const PlannerConfig config = loadConfig(configPath(sweep_o));
       const ScenarioSet set = loadScenarios(scenariosPath(sweep_s), config);
-      sweep_s.quiet = true;
+      sweep_w.progress = !sweep_s.quiet;
+      sweep_s.quiet = true;  // no per-iteration lines: one per request
       return cli::runSweep(config, set, planOptions(sweep_s, parseSolverBackend(sweep_s.solver)), sweep_w, std::cout);
     }
     if (wind->parsed()) return runWind(wind_o, wind_step, wind_site);

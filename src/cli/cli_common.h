@@ -36,9 +36,11 @@ struct SweepOptions {
   unsigned seed = 1;
   std::vector<std::string> soundings;
   std::string csv;
+  bool progress = true;  ///< a line per request on stderr (off with --quiet)
 };
 /// Generates the requests, plans each (`options` as given, a warm start for the replans), prints
-/// the Markdown summary and the failures on `out`; returns 0 (failures are results, not errors).
+/// the Markdown summary and the failures on `out`; returns 1 when a plan that claimed success
+/// failed its re-check, else 0 (a request that does not plan is a result, not an error).
 int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const PlanOptions& options,
              const SweepOptions& sweep, std::ostream& out);
 

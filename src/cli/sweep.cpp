@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -114,6 +115,10 @@ int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const Pl
         requests.push_back(r);
       }
     }
+    if (sw.progress)
+      std::cerr << "[sweep] " << q + 1 << "/" << requests.size() << " " << s.name << ": " << toString(o.result.status)
+                << (o.result.success && !o.recheck_ok ? " (re-check FAILED)" : "") << " in " << o.result.solve_time_s
+                << " s" << std::endl;
     outcomes.push_back(std::move(o));
   }
 
@@ -173,7 +178,8 @@ int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const Pl
         << o.result.iterations << '\n';
     }
   }
-  return 0;
+  // Exit status 1 when a plan that claimed success failed its re-check: a planner bug.
+  return by["all"].false_success > 0 ? 1 : 0;
 }
 
 }  // namespace cli

@@ -30,8 +30,12 @@ constexpr double kPolishTolerance = 1e-9;
 /// (docs/BENCHMARKS.md); an infeasible one (an airspace the jet stream must leave) ends here, in a
 /// few seconds, with the constraints that could not be met named.
 constexpr int kMaxStageIterations = 400;
-/// Iterations of a warm-started solve (a mid-flight replan from the previous plan) at most.
+/// Iterations and wall time of a warm-started solve (a mid-flight replan from the previous plan)
+/// at most: one that converges does so in a few seconds (docs/BENCHMARKS.md); one that does not
+/// (a wind that changed, Ipopt's restoration phase on 40,000 path rows) is cut short and the plan
+/// made again from the guess.
 constexpr int kMaxWarmIterations = 150;
+constexpr double kMaxWarmSeconds = 10.0;
 /// Scaled constraint violation (the transcription scales positions by 10 km, V by 10 m/s, gamma by
 /// 0.1 rad: 1 is kilometres off) above which a
 /// failed coarse solve counts as infeasible rather than numerically stuck near a solution.
@@ -42,8 +46,9 @@ constexpr double kNearFeasibleViolation = 0.1;
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
 constexpr double kKktTolerance = 1e-3;
 /// Steps per control interval of the coarse first solve: a fifth of the requested ones, but at
-/// least five (RK4 steps of ~80 s on a 5-hour, 41-node plan; longer ones integrate too poorly).
+/// least five, and at most kCoarseMaxStepS long on the start's t_f.
 constexpr int kCoarseDivisor = 5, kCoarseMinSteps = 5;
+constexpr double kCoarseMaxStepS = 90.0;
 
 /// What one phase returns: its outcome, the point it reached and the transcription it solved.
 struct PhaseResult {
@@ -93,10 +98,11 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
     }
   }
   SolverOptions so;
-  so.max_time_s = std::max(0.05, c.remaining());
+  const bool warm_only = !earlier && c.options.warm_start;
+  so.max_time_s = std::max(0.05, warm_only ? std::min(c.remaining(), kMaxWarmSeconds) : c.remaining());
   // A warm start without multipliers that needs more than a few dozen iterations is not near
   // the new solution (e.g. the wind changed): better to fail over to the guess early.
-  so.max_iterations = earlier || !c.options.warm_start ? kMaxStageIterations : kMaxWarmIterations;
+  so.max_iterations = warm_only ? kMaxWarmIterations : kMaxStageIterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
@@ -334,7 +340,11 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     // iteration a fifth of the
     // cost, and multipliers to start the requested grid with), then the requested grid.
     std::optional<PhaseResult> coarse;
-    const int spi_coarse = std::max(kCoarseMinSteps, spi / kCoarseDivisor);
+    // The coarse RK4 step stays below kCoarseMaxStepS on the start's t_f: longer steps integrate
+    // the jet's wind-shear instability (growth time 250-400 s, docs/MODEL.md) too poorly to solve.
+    const double interval_s = start.controls.endTime() / (opt.nodes - 1);
+    const int spi_coarse =
+        std::max({kCoarseMinSteps, spi / kCoarseDivisor, static_cast<int>(std::ceil(interval_s / kCoarseMaxStepS))});
     if (opt.backend == SolverBackend::kIpopt && !opt.warm_start && spi_coarse < spi) {
       coarse = solvePhase(c, *solver, "coarse", spi_coarse, start, nullptr);
       const SolverStatus s = coarse->solver.status;
@@ -411,7 +421,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
   // A warm start that led nowhere (an old plan in a wind that has changed, from a state far off
   // it) is no reason to fail: the cold start from the guidance law gets the time that is left.
   const bool retry = opt.warm_start &&
-                     (r.status == PlanStatus::kNotConverged || r.status == PlanStatus::kVerificationFailed) &&
+                     (r.status == PlanStatus::kNotConverged || r.status == PlanStatus::kVerificationFailed ||
+                      r.status == PlanStatus::kTimeout) &&
                      opt.max_time_s - r.solve_time_s > 1.0;
   if (!retry) return r;
   PlanOptions cold = opt;

@@ -47,7 +47,8 @@ struct Flight {
 ///    for direction +1), corrected for the wind's cross component (head into the wind when it is
 ///    stronger than the airship); bank proportional to the heading error, saturated;
 ///  - the flight ends at the station, on the circle at the target altitude: the first closest
-///    approach to the station after the altitude is reached with the heading within 45 deg.
+///    approach to the station, within the circle's radius, after the altitude is reached with
+///    the heading within 45 deg.
 Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m, int direction, double dt) {
   const ConstraintBounds& b = s.bounds;
   const BoundaryConditions& bc = s.boundary;
@@ -91,7 +92,9 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
     if (at_altitude) {
       const double dist = std::hypot(x(kNorth) - bc.target_north_m, x(kEast) - bc.target_east_m);
       const bool aligned = std::abs(wrapToPi(x(kHeading) - psi_f)) < deg2rad(45.0);
-      if (aligned && dist < best_d) {
+      // Only a pass along the arrival circle near the station counts (an aligned heading far
+      // from it, while still converging onto the circle, is no arrival).
+      if (aligned && dist < std::max(radius_m, 2000.0) && dist < best_d) {
         best_d = dist;
         best_k = times.size() - 1;
       } else if (std::isfinite(best_d) && dist > best_d + 50.0) {
