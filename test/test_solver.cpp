@@ -170,7 +170,7 @@ TEST(Planner, AnEasternBoundOfFiveKilometresInTheJetStreamFailsFast) {
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.status, PlanStatus::kSuccess);
   EXPECT_NE(r.message.find("east_max"), std::string::npos) << r.message;  // names what it ran into
-  EXPECT_LT(r.solve_time_s, 60.0);  // generous for a loaded CI machine; docs/BENCHMARKS.md has the timing
+  EXPECT_LT(r.solve_time_s, 20.0);  // generous for a loaded CI machine; docs/BENCHMARKS.md has the timing
 }
 
 TEST(Planner, AStationAboveTheCeilingIsRejectedBeforeSolving) {

@@ -292,6 +292,12 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   // factorization (measured: a tenth of the solve); MUMPS' own default suffices, and Ipopt
   // enlarges it when a factorization needs more.
   app->Options()->SetIntegerValue("mumps_mem_percent", 20);
+  // Inertia correction: far from feasible the Lagrangian's Hessian can be so indefinite that
+  // Ipopt raises delta_w to 1e12 and beyond (default cap 1e20), one MUMPS factorization per try,
+  // seconds per iteration. A step that needs more than 1e8 is no Newton step; Ipopt then goes to
+  // its restoration phase, or gives up, at once (docs/BENCHMARKS.md: an infeasible request fails
+  // in ~3 s instead of 17-180 s; 1e4 also gave up on feasible requests).
+  app->Options()->SetNumericValue("max_hessian_perturbation", 1e8);
   app->Options()->SetStringValue("hessian_approximation", exact ? "exact" : "limited-memory");
   if (options.warm_start) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");

@@ -353,8 +353,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         return finish(statusOf(s), std::string(toString(s)) + " in the coarse solve (" + coarse->solver.detail + ")");
       }
       // Ipopt could not reduce the coarse problem's infeasibility (local infeasibility, or its
-      // restoration phase failed far from feasible): the request is, locally, infeasible; a finer
-      // grid only costs more of the same (an airspace the jet stream must leave: 200 s).
+      // restoration phase failed far from feasible): from this guess the request is locally
+      // infeasible (it may be globally: an airspace the jet stream must leave), and a finer grid
+      // only costs more of the same (measured: 200 s for that airspace).
       const bool infeasible = s == SolverStatus::kInfeasible || (s == SolverStatus::kNumericalFailure &&
                                                                  coarse->solver.max_violation > kInfeasibleViolation);
       if (infeasible) {
@@ -363,9 +364,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         const std::string held = boundConstraints(c, nc.trajectory(coarse->solver.z));
         recordPlan(c, nc, coarse->solver.z, std::numeric_limits<double>::infinity());
         std::ostringstream msg;
-        msg << "infeasible: the dynamics cannot reach the station within the constraints (coarse solve " << toString(s)
-            << ", " << coarse->solver.detail << ", scaled violation " << coarse->solver.max_violation
-            << "); constraints held at their bounds: " << held;
+        msg << "no feasible point found: from the guess, Ipopt could not meet the constraints (coarse solve "
+            << toString(s) << ", " << coarse->solver.detail << ", scaled violation " << coarse->solver.max_violation
+            << "); the request may be infeasible (constraints held at their bounds: " << held << ")";
         return finish(PlanStatus::kNotConverged, msg.str());
       }
       // Converged, or stopped near feasible (an iteration limit, a stalled line search): the
