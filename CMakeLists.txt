@@ -191,7 +191,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/planner_params.test DEPENDENCIES ascent_planner_node ${PROJECT_NAME}_generate_messages_py)
 
   # Closed loop (issue 12), with their own master: the simulator and the controller alone (fast), and
-  # the whole loop with the planner (slow today: every replan waits for a 35-90 s solve).
+  # the whole loop with the planner (slow: the lockstep clock waits for every 2-10 s replan).
   foreach(t airship_sim tracking_controller tracking_controller_replan closed_loop)
     if(t STREQUAL "closed_loop")
       set(src test/test_closed_loop.cpp)

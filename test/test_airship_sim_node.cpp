@@ -19,6 +19,7 @@
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
 #include "ascent_planner/sim/sim_wind.h"
+#include "flight_test_messages.h"
 
 using namespace ascent_planner;
 
@@ -37,14 +38,7 @@ class Harness {
   }
   template <typename Pred>
   bool waitFor(Pred pred, double seconds = 10.0) {
-    for (int i = 0; i < seconds * 100; ++i) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (pred()) return true;
-      }
-      ros::WallDuration(0.01).sleep();
-    }
-    return false;
+    return test::waitFor(&mutex_, pred, seconds);
   }
   std::optional<AirshipState> stateAt(double t) {
     std::optional<AirshipState> s;

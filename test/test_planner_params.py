@@ -40,7 +40,7 @@ class NodeParameters(unittest.TestCase):
 
     def test_a_bad_parameter_stops_the_node_with_its_name(self):
         with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-            f.write("solver: slsqp\nnodes: 41\nsteps: 1000\nrefine: 8\n")  # max_solve_time missing
+            f.write("solver: slsqp\nhessian: exact\nnodes: 41\nsteps: 1000\nrefine: 8\n")  # max_solve_time missing
         cases = [
             ("~nodes: must be in [3, 401] (got 0)", "nodes:=0"),
             ("~nodes: must be an integer", "nodes:=many"),
@@ -63,8 +63,8 @@ class NodeParameters(unittest.TestCase):
 
     def test_set_parameters_override_planner_yaml(self):
         with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
-            f.write("solver: slsqp\nnodes: 17\nsteps: 1000\nrefine: 8\nmax_solve_time: 42\n")
-        for params, expected in (((), "slsqp, 41 nodes, 1000 steps, refine 8, max 180 s"),
+            f.write("solver: slsqp\nhessian: exact\nnodes: 17\nsteps: 1000\nrefine: 8\nmax_solve_time: 42\n")
+        for params, expected in (((), "ipopt, 41 nodes, 1000 steps, refine 8, max 180 s"),
                                  (("planner_file:=" + f.name,), "slsqp, 17 nodes, 1000 steps, refine 8, max 42 s"),
                                  (("planner_file:=" + f.name, "nodes:=21", "max_solve_time:=7"),
                                   "slsqp, 21 nodes, 1000 steps, refine 8, max 7 s")):

@@ -11,7 +11,6 @@ import subprocess
 import sys
 import tempfile
 import unittest
-import xml.etree.ElementTree as ET
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOL = os.environ.get("ASCENT_PLAN", os.path.join(ROOT, ".devel/lib/ascent_planner/ascent_plan"))
@@ -243,37 +242,7 @@ class WindsCommandLine(unittest.TestCase):
             self.assertNotEqual(r.returncode, 0)
             self.assertIn("missing column", r.stderr)
 
-def main():
-    # Optional positional argument: where to write the JUnit XML (catkin's run_tests.py owns the
-    # dashed options of the command line).
-    xml_path = None
-    if len(sys.argv) > 1 and sys.argv[1].endswith(".xml"):
-        xml_path = sys.argv.pop(1)
-    suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
-    tests = list(_all(suite))  # the suite forgets its tests once run
-    result = unittest.TextTestRunner(verbosity=2).run(suite)
-    if xml_path:
-        os.makedirs(os.path.dirname(xml_path), exist_ok=True)
-        root = ET.Element("testsuite", name="test_scripts", tests=str(result.testsRun),
-                          failures=str(len(result.failures)), errors=str(len(result.errors)))
-        bad = {t.id(): ("failure", m) for t, m in result.failures}
-        bad.update({t.id(): ("error", m) for t, m in result.errors})
-        for test in tests:
-            case = ET.SubElement(root, "testcase", classname=test.id().rsplit(".", 1)[0], name=test.id().rsplit(".", 1)[1])
-            if test.id() in bad:
-                kind, msg = bad[test.id()]
-                ET.SubElement(case, kind, message=msg.splitlines()[-1]).text = msg
-        ET.ElementTree(root).write(xml_path)
-    return 0 if result.wasSuccessful() else 1
-
-
-def _all(suite):
-    for t in suite:
-        if isinstance(t, unittest.TestSuite):
-            yield from _all(t)
-        else:
-            yield t
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    import junit_runner
+
+    sys.exit(junit_runner.run(sys.modules[__name__], "test_scripts"))

@@ -18,6 +18,7 @@
 #include "ascent_planner/dynamics/simulation.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
+#include "flight_test_messages.h"
 
 using namespace ascent_planner;
 
@@ -36,39 +37,6 @@ Fixture& fixture() {
   return f;
 }
 
-PlanTrajectory toMessage(const Trajectory& t) {
-  PlanTrajectory m;
-  m.header.frame_id = "map";
-  m.scenario = "case2";
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const State& x = t.states[k];
-    const Control& u = t.controls[k];
-    m.time_from_start.push_back(t.time_s[k]);
-    m.speed.push_back(x(kSpeed));
-    m.gamma.push_back(x(kGamma));
-    m.heading.push_back(x(kHeading));
-    m.north.push_back(x(kNorth));
-    m.east.push_back(x(kEast));
-    m.altitude.push_back(x(kAltitude));
-    m.throttle.push_back(u(kThrottle));
-    m.alpha.push_back(u(kAlpha));
-    m.bank.push_back(u(kBank));
-  }
-  return m;
-}
-
-AirshipState stateMessage(double t, const State& x) {
-  AirshipState s;
-  s.header.stamp = ros::Time(t);
-  s.speed = x(kSpeed);
-  s.gamma = x(kGamma);
-  s.heading = x(kHeading);
-  s.north = x(kNorth);
-  s.east = x(kEast);
-  s.altitude = x(kAltitude);
-  return s;
-}
-
 class Harness {
  public:
   Harness() {
@@ -84,18 +52,11 @@ class Harness {
   }
   template <typename Pred>
   bool waitFor(Pred pred, double seconds = 10.0) {
-    for (int i = 0; i < seconds * 100; ++i) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (pred()) return true;
-      }
-      ros::WallDuration(0.01).sleep();
-    }
-    return false;
+    return test::waitFor(&mutex_, pred, seconds);
   }
   /// Publishes a state and returns the command that answers it.
   std::optional<ControlCommand> answer(double t, const State& x) {
-    state_pub_.publish(stateMessage(t, x));
+    state_pub_.publish(test::stateMessage(t, x));
     std::optional<ControlCommand> c;
     waitFor([&] {
       for (const auto& m : commands_)
@@ -158,12 +119,12 @@ TEST(TrackingControllerNode, FliesAPlanFromTheTopicAndHandlesBadInput) {
   reference.adoptPlan(f.plan, 0.0);
 
   // No plan yet: a state gets no command.
-  h.state_pub_.publish(stateMessage(0.0, f.plan.states[0]));
+  h.state_pub_.publish(test::stateMessage(0.0, f.plan.states[0]));
   ros::WallDuration(0.5).sleep();
   EXPECT_EQ(h.commandsFor(0.0), 0);
 
   // The plan on the topic: its gains are published, 3 x 6 per step, the core's values.
-  h.plan_pub_.publish(toMessage(f.plan));
+  h.plan_pub_.publish(test::planMessage(f.plan));
   ASSERT_TRUE(h.waitFor([&] { return !h.gains_.empty(); }));
   {
     const FeedbackGains g = h.gains_.front();
@@ -195,11 +156,11 @@ TEST(TrackingControllerNode, FliesAPlanFromTheTopicAndHandlesBadInput) {
   one.time_s = {0.0};
   one.states = {f.plan.states[0]};
   one.controls = {f.plan.controls[0]};
-  h.plan_pub_.publish(toMessage(one));
+  h.plan_pub_.publish(test::planMessage(one));
   Trajectory nan = f.plan;
   nan.states[100](kSpeed) = std::nan("");
   ros::WallDuration(0.3).sleep();
-  h.plan_pub_.publish(toMessage(nan));
+  h.plan_pub_.publish(test::planMessage(nan));
   EXPECT_TRUE(h.waitFor([&] {
     int n = 0;
     for (const auto& l : h.log_) n += l.find("rejected") != std::string::npos;

@@ -22,34 +22,11 @@
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
 #include "ascent_planner/io/wind_profile_loader.h"
+#include "flight_test_messages.h"
 
 using namespace ascent_planner;
 
 namespace {
-
-PlanTrajectory toMessage(const Trajectory& t, const ros::Time& stamp) {
-  PlanTrajectory m;
-  m.header.stamp = stamp;
-  m.scenario = "case2";
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const State& x = t.states[k];
-    const Control& u = t.controls[k];
-    m.time_from_start.push_back(t.time_s[k]);
-    m.speed.push_back(x(kSpeed));
-    m.gamma.push_back(x(kGamma));
-    m.heading.push_back(x(kHeading));
-    m.north.push_back(x(kNorth));
-    m.east.push_back(x(kEast));
-    m.altitude.push_back(x(kAltitude));
-    m.throttle.push_back(u(kThrottle));
-    m.alpha.push_back(u(kAlpha));
-    m.bank.push_back(u(kBank));
-  }
-  for (auto* v : {&m.climb_rate, &m.wind_north, &m.wind_east, &m.wind_variation_x, &m.wind_variation_y,
-                  &m.wind_variation_z, &m.thrust})
-    v->assign(t.size(), 0.0);
-  return m;
-}
 
 /// The planner as the test plays it: requests are recorded and answered when the test says so.
 class FakePlanner {
@@ -111,24 +88,10 @@ class Harness {
   }
   template <typename Pred>
   bool waitFor(Pred pred, double seconds = 10.0) {
-    for (int i = 0; i < seconds * 100; ++i) {
-      if (pred()) return true;
-      ros::WallDuration(0.01).sleep();
-    }
-    return false;
+    return test::waitFor(nullptr, pred, seconds);
   }
   void state(double t, const State& x, double wind_east = 3.0, double wind_north = -1.0) {
-    AirshipState s;
-    s.header.stamp = ros::Time(t);
-    s.speed = x(kSpeed);
-    s.gamma = x(kGamma);
-    s.heading = x(kHeading);
-    s.north = x(kNorth);
-    s.east = x(kEast);
-    s.altitude = x(kAltitude);
-    s.wind_east = wind_east;
-    s.wind_north = wind_north;
-    state_pub_.publish(s);
+    state_pub_.publish(test::stateMessage(t, x, wind_east, wind_north));
   }
   bool commanded(double t) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -196,7 +159,7 @@ TEST(TrackingControllerNode, ReplansAsynchronouslyAndHoldsTheClockOnlyAtTheSwitc
   PlanAscent::Response ok;
   ok.success = true;
   ok.status_text = "FTOL_REACHED";
-  ok.trajectory = toMessage(plan, ros::Time(0.0));
+  ok.trajectory = test::planMessage(plan, ros::Time(0.0));
   planner.answer(ok);
   ASSERT_TRUE(h.waitFor([&] { return h.commanded(0.0); }));
   ros::WallDuration(0.5).sleep();

@@ -260,7 +260,6 @@ PlannerNode::Job PlannerNode::prepare(const PlanAscent::Request& req) const {
     }
   }
   job.plan_only = req.plan_only;
-  job.replan = req.use_initial_state;
   FlightEnvironment environment;
   {
     std::lock_guard<std::mutex> lock(wind_mutex_);
@@ -306,20 +305,10 @@ PlannerNode::Outcome PlannerNode::solve(const Job& job, const Progress& progress
     }
     return progress(i) && !shutting_down_ && ros::ok();
   };
-  ROS_INFO_STREAM_NAMED("plan", "plan_ascent: solving '"
-                                    << job.scenario.name << "' (wind " << job.scenario.wind << ", " << po.nodes
-                                    << " nodes, " << po.min_total_steps << " steps, " << toString(po.backend)
-                                    << (job.plan_only ? ", plan only" : "")
-                                    << (po.warm_start ? ", warm-started from the current plan" : "") << ")");
-  if (job.replan) {  // a mid-flight replan to the current plan's station starts from that plan
-    std::lock_guard<std::mutex> lock(plan_mutex_);
-    if (current_plan_ && current_plan_->scenario.name == job.scenario.name &&
-        current_plan_->scenario.boundary.target_altitude_m == job.scenario.boundary.target_altitude_m &&
-        current_plan_->scenario.boundary.target_north_m == job.scenario.boundary.target_north_m &&
-        current_plan_->scenario.boundary.target_east_m == job.scenario.boundary.target_east_m &&
-        current_plan_->scenario.boundary.target_heading_rad == job.scenario.boundary.target_heading_rad)
-      po.warm_start = shiftedWarmStart(*current_plan_, job.scenario.boundary.initial);
-  }
+  ROS_INFO_STREAM_NAMED("plan", "plan_ascent: solving '" << job.scenario.name << "' (wind " << job.scenario.wind << ", "
+                                                         << po.nodes << " nodes, " << po.min_total_steps << " steps, "
+                                                         << toString(po.backend) << (job.plan_only ? ", plan only" : "")
+                                                         << ")");
   Outcome o;
   o.model = job.model;
   o.result = std::make_shared<PlanResult>(planAscent(*job.model, job.scenario, po));

@@ -58,7 +58,6 @@ class PlannerNode {
     PlanOptions options;
     std::shared_ptr<const AirshipDynamics> model;
     bool plan_only = false;
-    bool replan = false;  ///< use_initial_state: warm-started from the current plan when it fits
   };
   /// A finished solve, not yet published.
   struct Outcome {
