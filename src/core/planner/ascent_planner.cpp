@@ -43,6 +43,10 @@ constexpr double kInfeasibleViolation = 1.0;
 /// Scaled violation (0.1: a kilometre, 1 m/s, 0.01 rad) below which an unconverged coarse point
 /// is a better start for the requested grid than the guess.
 constexpr double kNearFeasibleViolation = 0.1;
+/// A returned plan's controls integrated kReplayFactor times finer end within kReplayMissM of the
+/// station (the re-check of every plan the product returns).
+constexpr int kReplayFactor = 4;
+constexpr double kReplayMissM = 50.0;
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
 constexpr double kKktTolerance = 1e-3;
 /// Steps per control interval of the coarse first solve: a fifth of the requested ones, but at
@@ -165,6 +169,17 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   return out;
 }
 
+/// How far (m, horizontally plus vertically) the controls end from the station when integrated
+/// `factor` times finer than the `steps` they were verified on: a plan whose end depends on the
+/// integration step (the jet's wind-shear instability amplifies RK4's error) is no plan.
+double finerReplayMiss(const PlanContext& c, const ControlSchedule& u, int steps) {
+  const VerificationReport fine = verifyPlan(c.model, c.scenario, u, kReplayFactor * steps, c.options.tolerances);
+  const State& xf = fine.trajectory.states.back();
+  const BoundaryConditions& bc = c.scenario.boundary;
+  return std::max(std::hypot(xf(kNorth) - bc.target_north_m, xf(kEast) - bc.target_east_m),
+                  std::abs(xf(kAltitude) - bc.target_altitude_m));
+}
+
 /// The refinement phase: polishOnGrid on `factor` times the solve's steps, accepted when its
 /// defects and terminal rows are met and the verifier passes it on that grid; reported as a stage.
 std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& c, const PhaseResult& solved,
@@ -174,7 +189,7 @@ std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& 
   std::optional<VerificationReport> v;
   if (p.equalities)
     v = verifyPlan(c.model, c.scenario, p.nlp->schedule(p.z), p.nlp->totalSteps(), c.options.tolerances);
-  const bool ok = v && v->ok();
+  const bool ok = v && v->ok() && finerReplayMiss(c, p.nlp->schedule(p.z), p.nlp->totalSteps()) <= kReplayMissM;
   std::ostringstream st;
   st << "violation " << p.polish.initial_violation << " -> " << p.polish.final_violation << " in "
      << p.polish.iterations << " Gauss-Newton steps; " << (v ? v->summary() : "defects not met")
@@ -393,9 +408,13 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
                          sr.max_violation <= kNearFeasibleViolation);
     bool recorded = false;
     if (usable && opt.refine_steps_factor > 1) {
-      if (auto fine = refinePhase(c, solved, opt.refine_steps_factor)) {
-        recordPlan(c, *fine->first.nlp, fine->first.z, kkt, std::move(fine->second));
-        recorded = true;
+      // A plan whose 4x-finer replay misses is refined once more on twice the steps.
+      for (int factor : {opt.refine_steps_factor, 2 * opt.refine_steps_factor}) {
+        if (auto fine = refinePhase(c, solved, factor)) {
+          recordPlan(c, *fine->first.nlp, fine->first.z, kkt, std::move(fine->second));
+          recorded = true;
+          break;
+        }
       }
     }
     if (!recorded) {  // the solve's own grid, on the model itself
@@ -408,6 +427,13 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     PlanStatus status = statusOf(sr.status);
     if (sr.converged() && !res.verification.ok()) status = PlanStatus::kVerificationFailed;
     if (usable && res.verification.ok()) status = PlanStatus::kSuccess;
+    if (status == PlanStatus::kSuccess) {
+      const double miss = finerReplayMiss(c, res.schedule, res.steps);
+      if (miss > kReplayMissM) {
+        status = PlanStatus::kVerificationFailed;
+        msg << "; integrated " << kReplayFactor << "x finer the controls end " << miss << " m from the station";
+      }
+    }
     return finish(status, msg.str());
   } catch (const std::exception& e) {
     res.solver_status = SolverStatus::kEvaluationError;
