@@ -427,7 +427,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     PlanStatus status = statusOf(sr.status);
     if (sr.converged() && !res.verification.ok()) status = PlanStatus::kVerificationFailed;
     if (usable && res.verification.ok()) status = PlanStatus::kSuccess;
-    if (status == PlanStatus::kSuccess) {
+    if (status == PlanStatus::kSuccess && !recorded) {  // an accepted refinement passed it already
       const double miss = finerReplayMiss(c, res.schedule, res.steps);
       if (miss > kReplayMissM) {
         status = PlanStatus::kVerificationFailed;
