@@ -14,6 +14,27 @@ namespace ascent_planner {
 
 namespace {
 
+/// Runs f(s) for every shooting segment s, in parallel (OpenMP), and rethrows the error of a
+/// failed segment with its number (an exception must not leave an OpenMP region).
+template <typename F>
+void forEachSegment(int segments, F&& f) {
+  std::string error;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static)
+#endif
+  for (int s = 0; s < segments; ++s) {
+    try {
+      f(s);
+    } catch (const std::exception& e) {
+#ifdef _OPENMP
+#pragma omp critical
+#endif
+      error = "segment " + std::to_string(s) + ": " + e.what();
+    }
+  }
+  if (!error.empty()) throw std::runtime_error(error);
+}
+
 constexpr double kTimeScale = 1.0e4;                            ///< s: t_f enters z as t_f / 10^4 s
 constexpr double kMinFinalTime = 600.0, kMaxFinalTime = 2.0e5;  ///< s, a box that keeps dt sane
 /// Terminal rows: gamma and heading in rad, positions in km (so 1e-9 is 1 micrometre).
@@ -234,22 +255,10 @@ void MultipleShooting::rollout(const Eigen::VectorXd& z, bool derivatives) {
   const double tf = finalTime(z);
   if (!(tf > 0.0) || !std::isfinite(tf)) throw std::runtime_error("final time must be positive and finite");
   const double dt = tf / totalSteps();
-  std::string error;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static)
-#endif
-  for (int s = 0; s < segments_; ++s) {
-    try {
-      const int i = intervalOf(s);
-      rolloutInterval(model_, nodeState(z, s), u[i], u[i + 1], dt, grid(s), scales_, derivatives, rollouts_[s]);
-    } catch (const std::exception& e) {
-#ifdef _OPENMP
-#pragma omp critical
-#endif
-      error = "segment " + std::to_string(s) + ": " + e.what();
-    }
-  }
-  if (!error.empty()) throw std::runtime_error(error);
+  forEachSegment(segments_, [&](int s) {
+    const int i = intervalOf(s);
+    rolloutInterval(model_, nodeState(z, s), u[i], u[i + 1], dt, grid(s), scales_, derivatives, rollouts_[s]);
+  });
 }
 
 void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpData& d) {
@@ -410,33 +419,21 @@ void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eig
   const int N = intervals(), S = seg_steps_;
   using Block = Eigen::Matrix<double, kLocalDim, kLocalDim>;
   std::vector<Block> blocks(segments_, Block::Zero());
-  std::string error;
   // Segment blocks: forward differences of the exact local Lagrangian gradient.
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static)
-#endif
-  for (int s = 0; s < segments_; ++s) {
-    try {
-      IntervalRollout ro;
-      const LocalVector w0 = localVariables(z, s);
-      const LocalRow g0 = localLagrangianGradient(s, w0, lambda, ro);
-      Block H = Block::Zero();
-      for (int k = s == 0 ? kLocalControlA : 0; k < kLocalDim; ++k) {
-        // North and east enter the dynamics and the constraints linearly: no curvature.
-        if (k == kLocalState + kNorth || k == kLocalState + kEast) continue;
-        LocalVector wp = w0;
-        wp(k) += kHessianStep;
-        H.row(k) = (localLagrangianGradient(s, wp, lambda, ro) - g0) / kHessianStep;
-      }
-      blocks[s] = 0.5 * (H + H.transpose());
-    } catch (const std::exception& e) {
-#ifdef _OPENMP
-#pragma omp critical
-#endif
-      error = e.what();
+  forEachSegment(segments_, [&](int s) {
+    IntervalRollout ro;
+    const LocalVector w0 = localVariables(z, s);
+    const LocalRow g0 = localLagrangianGradient(s, w0, lambda, ro);
+    Block H = Block::Zero();
+    for (int k = s == 0 ? kLocalControlA : 0; k < kLocalDim; ++k) {
+      // North and east enter the dynamics and the constraints linearly: no curvature.
+      if (k == kLocalState + kNorth || k == kLocalState + kEast) continue;
+      LocalVector wp = w0;
+      wp(k) += kHessianStep;
+      H.row(k) = (localLagrangianGradient(s, wp, lambda, ro) - g0) / kHessianStep;
     }
-  }
-  if (!error.empty()) throw std::runtime_error(error);
+    blocks[s] = 0.5 * (H + H.transpose());
+  });
   // The energy term of the cost, exact (quadratic in the controls, linear in t_f per interval),
   // in the block of each interval's first segment.
   if (scenario_.eta > 0.0 && sigma != 0.0) {
