@@ -100,7 +100,8 @@ class CommandLine(unittest.TestCase):
 class PlanningCommands(unittest.TestCase):
     def test_solve_rejects_an_unknown_backend_and_a_flag_it_does_not_have(self):
         for args, why in ((["--solver", "cplex"], "--solver"), (["--sharpness", "200"], "--sharpness"),
-                          (["--hessian", "bfgs"], "--hessian"), (["--nodes", "2"], "nodes")):
+                          (["--hessian", "bfgs"], "--hessian"), (["--nodes", "2"], "nodes"),
+                          (["--solver", "slsqp", "--hessian", "exact"], "--hessian applies to --solver ipopt only")):
             r = run("solve", "--scenario", "case1", "--quiet", *args)
             self.assertNotEqual(r.returncode, 0, args)
             self.assertIn(why, r.stdout + r.stderr, args)

@@ -187,6 +187,7 @@ struct SolveOptions {
   double max_time_s = plannerDefaults().max_time_s;
   bool quiet = false;
   bool hold_wind = false;
+  bool hessian_given = false;  ///< --hessian on the command line (it applies to Ipopt only)
 };
 
 /// The options every planning command takes. `solvers` lists what --solver accepts.
@@ -223,6 +224,8 @@ std::string scenariosPath(const SolveOptions& s) {
 PlanOptions planOptions(const SolveOptions& s, SolverBackend backend) {
   PlanOptions po = plannerDefaults();
   po.backend = backend;
+  if (s.hessian_given && s.solver == "slsqp")
+    throw std::invalid_argument("--hessian applies to --solver ipopt only (SLSQP builds its own quasi-Newton model)");
   po.exact_hessian = s.hessian == "exact";
   po.nodes = s.nodes;
   po.min_total_steps = s.steps;
@@ -331,8 +334,8 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
                 energy, row.r.kkt_residual, row.r.iterations, med, row.times.front(), row.times.back());
   }
   std::printf(
-      "\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, refine %d, %s Hessian, %d run(s) "
-      "per case\n",
+      "\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, refine %d, %s Hessian (ipopt), %d "
+      "run(s) per case\n",
       ru.ru_maxrss / 1024.0, s.nodes, s.steps, s.refine, s.hessian.c_str(), repeat);
   return 0;
 }
@@ -426,6 +429,9 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    for (auto [cmd, o] :
+         {std::make_pair(solve, &solve_s), std::make_pair(bench, &bench_s), std::make_pair(sweep, &sweep_s)})
+      o->hessian_given = cmd->get_option("--hessian")->count() > 0;
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
