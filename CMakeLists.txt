@@ -50,6 +50,7 @@ add_library(ascent_planner_core
   src/core/environment/atmosphere.cpp
   src/core/environment/flight_environment.cpp
   src/core/environment/jet_stream_wind.cpp
+  src/core/environment/scaled_wind.cpp
   src/core/environment/sounding_atmosphere.cpp
   src/core/environment/tabulated_wind.cpp
   src/core/vehicle/aerodynamics.cpp

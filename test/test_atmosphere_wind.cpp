@@ -6,6 +6,7 @@
 #include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/environment/atmosphere.h"
 #include "ascent_planner/environment/jet_stream_wind.h"
+#include "ascent_planner/environment/scaled_wind.h"
 #include "ascent_planner/environment/sounding_atmosphere.h"
 #include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/math/angles.h"
@@ -42,6 +43,26 @@ TEST(Atmosphere, DensitySlopeMatchesFiniteDifference) {
     const double fd = (atm.at(h + d).density_kgpm3 - atm.at(h - d).density_kgpm3) / (2 * d);
     EXPECT_NEAR(atm.at(h).ddensity_dh, fd, 1e-6 * std::abs(fd)) << "h = " << h;
   }
+}
+
+// The wind continuation's and the simulator's scaled wind: every component and derivative times
+// the factor (lambda = 0 is calm air), and a bad base or factor refused.
+TEST(ScaledWind, ScalesValuesAndEveryAltitudeDerivative) {
+  const auto jet = std::make_shared<JetStreamWind>();
+  for (double factor : {0.0, 0.5, 1.2}) {
+    const ScaledWind w(jet, factor);
+    for (double h : {0.0, 5000.0, 12135.0, 23000.0}) {
+      const WindSample a = jet->at(h), b = w.at(h);
+      EXPECT_DOUBLE_EQ(b.east_mps, factor * a.east_mps);
+      EXPECT_DOUBLE_EQ(b.north_mps, factor * a.north_mps);
+      EXPECT_DOUBLE_EQ(b.deast_dh, factor * a.deast_dh);
+      EXPECT_DOUBLE_EQ(b.dnorth_dh, factor * a.dnorth_dh);
+      EXPECT_DOUBLE_EQ(b.d2east_dh2, factor * a.d2east_dh2);
+      EXPECT_DOUBLE_EQ(b.d2north_dh2, factor * a.d2north_dh2);
+    }
+  }
+  EXPECT_THROW(ScaledWind(nullptr, 1.0), std::invalid_argument);
+  EXPECT_THROW(ScaledWind(jet, std::nan("")), std::invalid_argument);
 }
 
 TEST(JetStream, MatchesModelNotesCheckValues) {

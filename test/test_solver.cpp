@@ -162,6 +162,29 @@ TEST(Planner, TheSharedSoundingPlansForCases2To4AndCutWithHoldWind) {
     }
 }
 
+// A station in the jet stream (one of `sweep --seed 1`'s) that the guidance law's guess cannot
+// start: climbing through a jet stronger than the airship it drifts far downwind and never
+// arrives. The wind continuation plans it from calm air up to the full jet stream.
+TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
+  Scenario sc = test::scenarios().get("case3");
+  sc.boundary.target_altitude_m = 18779.8;
+  sc.boundary.target_north_m = 29131.8;
+  sc.boundary.target_east_m = -36965.3;
+  sc.boundary.target_heading_rad = deg2rad(167.152);
+  sc.boundary.initial(kHeading) = deg2rad(82.9306);
+  validateScenario(sc, test::defaultConfig());
+  const PlanResult r = planAscent(test::modelFor(sc), sc, test::planOptions());
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  bool calm = false, full = false;
+  for (const StageReport& st : r.stages) {
+    calm = calm || (st.name == "wind_0" && st.status == "CONVERGED");
+    full = full || (st.name == "wind_1" && st.status == "CONVERGED");
+  }
+  EXPECT_TRUE(calm && full) << "planned without the continuation: the guess has improved, pick a harder station";
+}
+
 // Infeasible requests fail fast with a reason, never with success.
 TEST(Planner, AnEasternBoundOfFiveKilometresInTheJetStreamFailsFast) {
   Scenario sc = test::scenarios().get("case2");

@@ -52,6 +52,9 @@ struct SolverOptions {
   double constraint_tolerance = 1e-9;
   int max_iterations = 3000;
   double max_time_s = 60.0;
+  /// Ipopt only: successive iterations of its feasibility restoration phase at most (-1: Ipopt's
+  /// own limit); more end the solve as a numerical failure. SLSQP has no restoration phase.
+  int max_restoration_iterations = -1;
   /// Use the problem's exact Hessian when it has one; otherwise (or false) a limited-memory
   /// quasi-Newton approximation.
   bool exact_hessian = true;

@@ -8,23 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "ascent_planner/environment/scaled_wind.h"
 #include "ascent_planner/environment/wind_model.h"
 #include "ascent_planner/io/config_loader.h"
 
 namespace ascent_planner {
-
-/// A wind field times a constant factor (values and altitude derivatives alike).
-class ScaledWind final : public WindModel {
- public:
-  /// @throws std::invalid_argument for a null base or a factor that is not finite.
-  ScaledWind(WindModelPtr base, double factor);
-  WindSample at(double altitude_m) const override;
-  std::string name() const override;
-
- private:
-  WindModelPtr base_;
-  double factor_;
-};
 
 /// Frozen turbulence: each component is a sum of cosine modes in altitude,
 ///   w'(h) = sum_i a_i cos(k_i h + phi_i),

@@ -288,6 +288,8 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   app->Options()->SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  if (options.max_restoration_iterations >= 0)
+    app->Options()->SetIntegerValue("max_resto_iter", options.max_restoration_iterations);
   // MUMPS' workspace: Ipopt's default of 1000 % more than MUMPS estimates is zeroed on every
   // factorization (measured: a tenth of the solve); MUMPS' own default suffices, and Ipopt
   // enlarges it when a factorization needs more.

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "ascent_planner/environment/scaled_wind.h"
 #include "ascent_planner/nlp/feasibility_polish.h"
 #include "ascent_planner/nlp/optimality_check.h"
 #include "ascent_planner/planner/initial_guess.h"
@@ -53,6 +55,14 @@ constexpr double kKktTolerance = 1e-3;
 /// least five, and at most kCoarseMaxStepS long on the start's t_f.
 constexpr int kCoarseDivisor = 5, kCoarseMinSteps = 5;
 constexpr double kCoarseMaxStepS = 90.0;
+/// Successive restoration iterations of the coarse solve from the guess at most: a guess that
+/// needs more is one the wind continuation starts better from (a restoration iteration on the
+/// coarse grid's path rows costs ten normal ones).
+constexpr int kCoarseRestoration = 25;
+/// Wall time of the coarse solve from the guess at most: one that converges does so in 1-5 s
+/// (docs/BENCHMARKS.md); one that takes longer is crawling (inertia corrections far from
+/// feasible), and the wind continuation is the better start.
+constexpr double kCoarseSeconds = 8.0;
 
 /// What one phase returns: its outcome, the point it reached and the transcription it solved.
 struct PhaseResult {
@@ -88,8 +98,24 @@ void report(PlanContext& c, const std::string& name, const MultipleShooting& nlp
 
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
 /// states), optionally with the multipliers of an earlier phase on another grid.
+/// RK4 steps per control interval of the coarse first solve on a start of final time `t_f`, for
+/// the requested `spi`: a fifth of them, at least kCoarseMinSteps, and steps no longer than
+/// kCoarseMaxStepS (longer ones integrate the jet's wind-shear instability, growth time
+/// 250-400 s, docs/MODEL.md, too poorly to solve). Not coarser than `spi` itself: no coarse solve.
+int coarseStepsPerInterval(const PlanOptions& o, double t_f, int spi) {
+  const double interval_s = t_f / (o.nodes - 1);
+  return std::max({kCoarseMinSteps, spi / kCoarseDivisor, static_cast<int>(std::ceil(interval_s / kCoarseMaxStepS))});
+}
+
+/// The stage's iterations are capped by `limits` when given (kMaxStageIterations otherwise).
+struct StageLimits {
+  int iterations = kMaxStageIterations;
+  int restoration_iterations = -1;  ///< -1: the backend's own
+  double seconds = std::numeric_limits<double>::infinity();
+};
+
 PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& name, int steps_per_interval,
-                       const WarmStart& start, const PhaseResult* earlier) {
+                       const WarmStart& start, const PhaseResult* earlier, const StageLimits& limits = {}) {
   PhaseResult out;
   out.nlp =
       std::make_unique<MultipleShooting>(c.optimizer, c.scenario, transcriptionOptions(c.options, steps_per_interval));
@@ -103,10 +129,12 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   }
   SolverOptions so;
   const bool warm_only = !earlier && c.options.warm_start;
-  so.max_time_s = std::max(0.05, warm_only ? std::min(c.remaining(), kMaxWarmSeconds) : c.remaining());
+  so.max_time_s =
+      std::max(0.05, std::min(limits.seconds, warm_only ? std::min(c.remaining(), kMaxWarmSeconds) : c.remaining()));
   // A warm start without multipliers that needs more than a few dozen iterations is not near
   // the new solution (e.g. the wind changed): better to fail over to the guess early.
-  so.max_iterations = warm_only ? kMaxWarmIterations : kMaxStageIterations;
+  so.max_iterations = warm_only ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations;
+  so.max_restoration_iterations = limits.restoration_iterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
@@ -119,6 +147,80 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
   return out;
+}
+
+/// Whether a coarse phase ended where the requested grid can start from: converged, or stopped
+/// (an iteration limit, a stalled line search) near a feasible point.
+bool goodStart(const PhaseResult& p) {
+  return p.solver.converged() || p.solver.max_violation <= kNearFeasibleViolation;
+}
+
+/// Wind continuation (a homotopy in the wind's strength), for a request whose coarse problem
+/// Ipopt could not make feasible from the guidance law's guess: the guess of a climb through a
+/// jet stream stronger than the airship drifts far downwind, out of the airspace. The coarse
+/// problem is solved in calm air (where the guess is good) and then in the wind scaled by
+/// lambda towards 1 (first half of it), each solve starting from the last one's point and
+/// multipliers; a step that fails is halved, one that succeeds doubled (at most kContinuationSolves solves, steps no
+/// smaller than kContinuationMinStep). A step close enough to the last solution converges in a few dozen Newton
+/// iterations without Ipopt's restoration phase; one that needs more than kContinuationRestoration restoration
+/// iterations in a row, or kContinuationIterations in all, is too long (and restoration iterations on 40,000 path rows
+/// cost ten normal ones), as is one that takes more than kContinuationSeconds. The grid is the coarse one on the
+/// calm-air guess's t_f. Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest
+/// lambda solved (-1: not even calm air).
+constexpr int kContinuationSolves = 8;
+constexpr double kContinuationMinStep = 0.125;
+constexpr double kContinuationFirstStep = 0.5;
+constexpr int kContinuationIterations = 150, kContinuationRestoration = 10;
+constexpr double kContinuationSeconds = 5.0;
+std::optional<PhaseResult> windContinuation(PlanContext& c, NlpSolver& solver, int spi, double& reached,
+                                            SolverStatus& stopped) {
+  reached = -1.0;
+  stopped = SolverStatus::kConverged;
+  const WindModelPtr requested = c.model.environment().wind, wind = c.optimizer.environment().wind;
+  if (!requested || !wind || requested->name() == "none") return std::nullopt;  // calm air already
+  std::deque<AirshipDynamics> models;  // outlive the transcriptions that reference them
+  const auto scaled = [&](double lambda) -> const AirshipDynamics& {
+    if (lambda >= 1.0) return c.optimizer;
+    models.push_back(c.optimizer.withWind(std::make_shared<ScaledWind>(wind, lambda)));
+    return models.back();
+  };
+  const InitialGuess calm_guess = guidanceGuess(scaled(0.0), c.scenario);
+  const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, calm_guess.final_time_s, spi));
+  const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
+    PlanContext at{c.model, scaled(lambda), c.scenario, c.options, c.start, c.result};
+    std::ostringstream name;
+    name << "wind_" << lambda;
+    // Calm air from its guess is a plan like any other; the steps are the continuation's.
+    const StageLimits limits =
+        earlier ? StageLimits{kContinuationIterations, kContinuationRestoration, kContinuationSeconds} : StageLimits{};
+    return solvePhase(at, solver, name.str(), steps_per_interval, start, earlier, limits);
+  };
+  const auto interrupted = [&](const PhaseResult& p) {
+    const SolverStatus s = p.solver.status;
+    // A step cut short by its own time limit is a failed step; the plan's deadline is not.
+    if (s != SolverStatus::kCancelled && !(s == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) return false;
+    stopped = s;
+    return true;
+  };
+  PhaseResult last = solveAt(0.0, {calm_guess.controls, calm_guess.flown}, nullptr);
+  if (interrupted(last) || !goodStart(last)) return std::nullopt;
+  reached = 0.0;
+  double step = kContinuationFirstStep;
+  for (int solves = 1; solves < kContinuationSolves && step >= kContinuationMinStep; ++solves) {
+    const double lambda = std::min(1.0, reached + step);
+    const MultipleShooting& n = *last.nlp;
+    PhaseResult next = solveAt(lambda, {n.schedule(last.solver.z), n.trajectory(last.solver.z)}, &last);
+    if (interrupted(next)) return std::nullopt;
+    if (!goodStart(next)) {
+      step = 0.5 * (lambda - reached);
+      continue;
+    }
+    if (lambda >= 1.0) return next;
+    reached = lambda;
+    last = std::move(next);
+    step *= 2.0;
+  }
+  return std::nullopt;
 }
 
 /// A plan polished onto a grid of the model itself (not its extension), with the real bounds.
@@ -351,42 +453,58 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       start = {g.controls, g.flown};
     }
     const int spi = (opt.min_total_steps + opt.nodes - 2) / (opt.nodes - 1);
-    // Ipopt first converges on a grid a fifth as fine, from the guess or the warm start (each
-    // iteration a fifth of the
-    // cost, and multipliers to start the requested grid with), then the requested grid.
+    // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
+    // iteration a fraction of the cost, and multipliers to start the requested grid with), then
+    // the requested grid. A warm start (a replan) goes to the requested grid directly.
     std::optional<PhaseResult> coarse;
-    // The coarse RK4 step stays below kCoarseMaxStepS on the start's t_f: longer steps integrate
-    // the jet's wind-shear instability (growth time 250-400 s, docs/MODEL.md) too poorly to solve.
-    const double interval_s = start.controls.endTime() / (opt.nodes - 1);
-    const int spi_coarse =
-        std::max({kCoarseMinSteps, spi / kCoarseDivisor, static_cast<int>(std::ceil(interval_s / kCoarseMaxStepS))});
-    if (opt.backend == SolverBackend::kIpopt && !opt.warm_start && spi_coarse < spi) {
-      coarse = solvePhase(c, *solver, "coarse", spi_coarse, start, nullptr);
-      const SolverStatus s = coarse->solver.status;
-      if (s == SolverStatus::kCancelled || s == SolverStatus::kTimeLimit) {
-        res.solver_status = s;
-        return finish(statusOf(s), std::string(toString(s)) + " in the coarse solve (" + coarse->solver.detail + ")");
+    if (opt.backend == SolverBackend::kIpopt && !opt.warm_start) {
+      const int spi_coarse = coarseStepsPerInterval(opt, start.controls.endTime(), spi);
+      if (spi_coarse < spi) {  // else the guess is so long (it did not arrive) that no grid is coarser
+        coarse = solvePhase(c, *solver, "coarse", spi_coarse, start, nullptr,
+                            {kMaxStageIterations, kCoarseRestoration, kCoarseSeconds});
+        const SolverStatus s = coarse->solver.status;
+        if (s == SolverStatus::kCancelled || (s == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) {
+          res.solver_status = s;
+          return finish(statusOf(s), std::string(toString(s)) + " in the coarse solve (" + coarse->solver.detail + ")");
+        }
       }
-      // Ipopt could not reduce the coarse problem's infeasibility (local infeasibility, or its
-      // restoration phase failed far from feasible): from this guess the request is locally
-      // infeasible (it may be globally: an airspace the jet stream must leave), and a finer grid
-      // only costs more of the same (measured: 200 s for that airspace).
-      const bool infeasible = s == SolverStatus::kInfeasible || (s == SolverStatus::kNumericalFailure &&
-                                                                 coarse->solver.max_violation > kInfeasibleViolation);
-      if (infeasible) {
-        res.solver_status = s;
-        const MultipleShooting& nc = *coarse->nlp;
-        const std::string held = boundConstraints(c, nc.trajectory(coarse->solver.z));
-        recordPlan(c, nc, coarse->solver.z, std::numeric_limits<double>::infinity());
-        std::ostringstream msg;
-        msg << "no feasible point found: from the guess, Ipopt could not meet the constraints (coarse solve "
-            << toString(s) << ", " << coarse->solver.detail << ", scaled violation " << coarse->solver.max_violation
-            << "); the request may be infeasible (constraints held at their bounds: " << held << ")";
-        return finish(PlanStatus::kNotConverged, msg.str());
+      // No coarse solve, or Ipopt could not make it feasible (local infeasibility, its
+      // restoration phase failing far from feasible, a limit far from feasible): from this guess
+      // the request is locally infeasible. It may be globally (an airspace the jet stream must
+      // leave), or only the guess is (a climb drifting downwind): the wind continuation decides.
+      if (!coarse || !goodStart(*coarse)) {
+        double reached = -1.0;
+        SolverStatus stopped = SolverStatus::kConverged;
+        std::optional<PhaseResult> continued = windContinuation(c, *solver, spi, reached, stopped);
+        if (stopped != SolverStatus::kConverged) {
+          res.solver_status = stopped;
+          return finish(statusOf(stopped), std::string(toString(stopped)) + " in the wind continuation");
+        }
+        const SolverStatus s = coarse ? coarse->solver.status : SolverStatus::kConverged;
+        const bool infeasible =
+            coarse && (s == SolverStatus::kInfeasible ||
+                       (s == SolverStatus::kNumericalFailure && coarse->solver.max_violation > kInfeasibleViolation));
+        if (continued) {
+          coarse = std::move(continued);
+        } else if (infeasible) {
+          res.solver_status = s;
+          const MultipleShooting& nc = *coarse->nlp;
+          const std::string held = boundConstraints(c, nc.trajectory(coarse->solver.z));
+          recordPlan(c, nc, coarse->solver.z, std::numeric_limits<double>::infinity());
+          std::ostringstream msg;
+          msg << "no feasible point found: from the guess, Ipopt could not meet the constraints (coarse solve "
+              << toString(s) << ", " << coarse->solver.detail << ", scaled violation " << coarse->solver.max_violation
+              << "), nor by continuation from calm air ("
+              << (reached < 0.0
+                      ? std::string("not even in calm air")
+                      : "solved up to " + std::to_string(static_cast<int>(100.0 * reached)) + " % of the wind")
+              << "); the request may be infeasible (constraints held at their bounds: " << held << ")";
+          return finish(PlanStatus::kNotConverged, msg.str());
+        }
       }
-      // Converged, or stopped near feasible (an iteration limit, a stalled line search): the
-      // requested grid starts from that point and its multipliers, far closer than the guess.
-      if (coarse->solver.converged() || coarse->solver.max_violation <= kNearFeasibleViolation) {
+      // Converged, or stopped near feasible: the requested grid starts from that point and its
+      // multipliers, far closer than the guess.
+      if (coarse && goodStart(*coarse)) {
         const MultipleShooting& nc = *coarse->nlp;
         start = {nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z)};
       } else {

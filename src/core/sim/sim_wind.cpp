@@ -9,28 +9,6 @@
 
 namespace ascent_planner {
 
-ScaledWind::ScaledWind(WindModelPtr base, double factor) : base_(std::move(base)), factor_(factor) {
-  if (!base_) throw std::invalid_argument("ScaledWind: no base wind");
-  if (!std::isfinite(factor_)) throw std::invalid_argument("ScaledWind: factor must be finite");
-}
-
-WindSample ScaledWind::at(double h) const {
-  WindSample w = base_->at(h);
-  w.east_mps *= factor_;
-  w.north_mps *= factor_;
-  w.deast_dh *= factor_;
-  w.dnorth_dh *= factor_;
-  w.d2east_dh2 *= factor_;
-  w.d2north_dh2 *= factor_;
-  return w;
-}
-
-std::string ScaledWind::name() const {
-  std::ostringstream s;
-  s << base_->name() << " x" << factor_;
-  return s.str();
-}
-
 TurbulentWind::TurbulentWind(WindModelPtr base, const TurbulenceParameters& p) : base_(std::move(base)), p_(p) {
   if (!base_) throw std::invalid_argument("TurbulentWind: no base wind");
   if (!(std::isfinite(p.rms_mps) && p.rms_mps >= 0.0)) throw std::invalid_argument("turbulence RMS must be >= 0");
