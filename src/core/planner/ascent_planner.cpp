@@ -155,6 +155,17 @@ bool goodStart(const PhaseResult& p) {
   return p.solver.converged() || p.solver.max_violation <= kNearFeasibleViolation;
 }
 
+/// Whether the wind continuation applies: a request from the ground (within kGroundM of the
+/// lowest altitude; the guess's climb through the whole jet is what fails) in a wind (not calm
+/// air). A mid-flight replan from the guess that cannot start fails fast instead: the caller (a
+/// tracking controller) keeps its plan and asks again.
+constexpr double kGroundM = 100.0;
+bool windy(const PlanContext& c) {
+  const WindModelPtr& w = c.model.environment().wind;
+  const bool from_ground = c.scenario.boundary.initial(kAltitude) <= c.scenario.bounds.altitude_min_m + kGroundM;
+  return from_ground && w && w->name() != "none" && c.optimizer.environment().wind;
+}
+
 /// Wind continuation (a homotopy in the wind's strength), for a request whose coarse problem
 /// Ipopt could not make feasible from the guidance law's guess: the guess of a climb through a
 /// jet stream stronger than the airship drifts far downwind, out of the airspace. The coarse
@@ -168,6 +179,7 @@ bool goodStart(const PhaseResult& p) {
 /// calm-air guess's t_f. Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest
 /// lambda solved (-1: not even calm air).
 constexpr int kContinuationSolves = 8;
+constexpr double kContinuationBudgetS = 20.0;  ///< s of wall time for all the steps after calm air
 constexpr double kContinuationMinStep = 0.125;
 constexpr double kContinuationFirstStep = 0.5;
 constexpr int kContinuationIterations = 150, kContinuationRestoration = 10;
@@ -176,8 +188,8 @@ std::optional<PhaseResult> windContinuation(PlanContext& c, NlpSolver& solver, i
                                             SolverStatus& stopped) {
   reached = -1.0;
   stopped = SolverStatus::kConverged;
-  const WindModelPtr requested = c.model.environment().wind, wind = c.optimizer.environment().wind;
-  if (!requested || !wind || requested->name() == "none") return std::nullopt;  // calm air already
+  if (!windy(c)) return std::nullopt;
+  const WindModelPtr wind = c.optimizer.environment().wind;
   std::deque<AirshipDynamics> models;  // outlive the transcriptions that reference them
   const auto scaled = [&](double lambda) -> const AirshipDynamics& {
     if (lambda >= 1.0) return c.optimizer;
@@ -190,9 +202,10 @@ std::optional<PhaseResult> windContinuation(PlanContext& c, NlpSolver& solver, i
     PlanContext at{c.model, scaled(lambda), c.scenario, c.options, c.start, c.result};
     std::ostringstream name;
     name << "wind_" << lambda;
-    // Calm air from its guess is a plan like any other; the steps are the continuation's.
+    // Calm air from its guess has the coarse solve's limits; the steps are the continuation's.
     const StageLimits limits =
-        earlier ? StageLimits{kContinuationIterations, kContinuationRestoration, kContinuationSeconds} : StageLimits{};
+        earlier ? StageLimits{kContinuationIterations, kContinuationRestoration, kContinuationSeconds}
+                : StageLimits{kMaxStageIterations, kCoarseRestoration, kCoarseSeconds};
     return solvePhase(at, solver, name.str(), steps_per_interval, start, earlier, limits);
   };
   const auto interrupted = [&](const PhaseResult& p) {
@@ -206,7 +219,10 @@ std::optional<PhaseResult> windContinuation(PlanContext& c, NlpSolver& solver, i
   if (interrupted(last) || !goodStart(last)) return std::nullopt;
   reached = 0.0;
   double step = kContinuationFirstStep;
-  for (int solves = 1; solves < kContinuationSolves && step >= kContinuationMinStep; ++solves) {
+  const auto t0 = Clock::now();
+  for (int solves = 1;
+       solves < kContinuationSolves && step >= kContinuationMinStep && secondsSince(t0) < kContinuationBudgetS;
+       ++solves) {
     const double lambda = std::min(1.0, reached + step);
     const MultipleShooting& n = *last.nlp;
     PhaseResult next = solveAt(lambda, {n.schedule(last.solver.z), n.trajectory(last.solver.z)}, &last);
@@ -480,25 +496,37 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
           res.solver_status = stopped;
           return finish(statusOf(stopped), std::string(toString(stopped)) + " in the wind continuation");
         }
-        const SolverStatus s = coarse ? coarse->solver.status : SolverStatus::kConverged;
-        const bool infeasible =
-            coarse && (s == SolverStatus::kInfeasible ||
-                       (s == SolverStatus::kNumericalFailure && coarse->solver.max_violation > kInfeasibleViolation));
         if (continued) {
           coarse = std::move(continued);
-        } else if (infeasible) {
-          res.solver_status = s;
-          const MultipleShooting& nc = *coarse->nlp;
-          const std::string held = boundConstraints(c, nc.trajectory(coarse->solver.z));
-          recordPlan(c, nc, coarse->solver.z, std::numeric_limits<double>::infinity());
+        } else if (windy(c) || (coarse && (coarse->solver.status == SolverStatus::kInfeasible ||
+                                           (coarse->solver.status == SolverStatus::kNumericalFailure &&
+                                            coarse->solver.max_violation > kInfeasibleViolation)))) {
+          // Neither start made the coarse problem feasible (or, without a continuation, the
+          // coarse solve ended kilometres from feasible): the request may be infeasible (an
+          // airspace the jet must leave), and the requested grid from the guess would only cost
+          // more of the same (measured: tens of seconds to an iteration limit).
+          res.solver_status = coarse ? coarse->solver.status : SolverStatus::kNumericalFailure;
           std::ostringstream msg;
-          msg << "no feasible point found: from the guess, Ipopt could not meet the constraints (coarse solve "
-              << toString(s) << ", " << coarse->solver.detail << ", scaled violation " << coarse->solver.max_violation
-              << "), nor by continuation from calm air ("
-              << (reached < 0.0
-                      ? std::string("not even in calm air")
-                      : "solved up to " + std::to_string(static_cast<int>(100.0 * reached)) + " % of the wind")
-              << "); the request may be infeasible (constraints held at their bounds: " << held << ")";
+          msg << "no feasible point found: ";
+          if (coarse)
+            msg << "from the guess, Ipopt could not meet the constraints (coarse solve "
+                << toString(coarse->solver.status) << ", " << coarse->solver.detail << ", scaled violation "
+                << coarse->solver.max_violation << ")";
+          else
+            msg << "the guidance law's guess never reached the station";
+          if (windy(c))
+            msg << ", nor by continuation from calm air ("
+                << (reached < 0.0
+                        ? std::string("not even in calm air")
+                        : "solved up to " + std::to_string(static_cast<int>(100.0 * reached)) + " % of the wind")
+                << ")";
+          msg << "; the request may be infeasible";
+          if (coarse) {
+            const MultipleShooting& nc = *coarse->nlp;
+            msg << " (constraints held at their bounds: " << boundConstraints(c, nc.trajectory(coarse->solver.z))
+                << ")";
+            recordPlan(c, nc, coarse->solver.z, std::numeric_limits<double>::infinity());
+          }
           return finish(PlanStatus::kNotConverged, msg.str());
         }
       }
