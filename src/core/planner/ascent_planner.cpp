@@ -169,15 +169,16 @@ bool windy(const PlanContext& c) {
 /// Wind continuation (a homotopy in the wind's strength), for a request whose coarse problem
 /// Ipopt could not make feasible from the guidance law's guess: the guess of a climb through a
 /// jet stream stronger than the airship drifts far downwind, out of the airspace. The coarse
-/// problem is solved in calm air (where the guess is good) and then in the wind scaled by
-/// lambda towards 1 (first half of it), each solve starting from the last one's point and
-/// multipliers; a step that fails is halved, one that succeeds doubled (at most kContinuationSolves solves, steps no
-/// smaller than kContinuationMinStep). A step close enough to the last solution converges in a few dozen Newton
-/// iterations without Ipopt's restoration phase; one that needs more than kContinuationRestoration restoration
-/// iterations in a row, or kContinuationIterations in all, is too long (and restoration iterations on 40,000 path rows
-/// cost ten normal ones), as is one that takes more than kContinuationSeconds. The grid is the coarse one on the
-/// calm-air guess's t_f. Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest
-/// lambda solved (-1: not even calm air).
+/// problem is solved in calm air (where the guess is good), then in the wind scaled by lambda
+/// towards 1 (first half of it), each solve from the last one's point and multipliers; a step
+/// that fails is halved, one that succeeds doubled. A step close enough to the last solution
+/// converges in a few dozen Newton iterations without Ipopt's restoration phase; one that needs
+/// more than kContinuationRestoration restoration iterations in a row, kContinuationIterations
+/// in all or kContinuationSeconds is too long (a restoration iteration on the path rows costs
+/// ten normal ones). At most kContinuationSolves solves, steps no smaller than
+/// kContinuationMinStep, kContinuationBudgetS after calm air. The grid is the coarse one on the
+/// calm-air guess's t_f. Returns the coarse phase solved in the requested wind, or nothing with
+/// `reached` the largest lambda solved (-1: not even calm air).
 constexpr int kContinuationSolves = 8;
 constexpr double kContinuationBudgetS = 20.0;  ///< s of wall time for all the steps after calm air
 constexpr double kContinuationMinStep = 0.125;
