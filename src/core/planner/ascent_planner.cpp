@@ -96,8 +96,6 @@ void report(PlanContext& c, const std::string& name, const MultipleShooting& nlp
   c.result.evaluations += sr.evaluations;
 }
 
-/// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
-/// states), optionally with the multipliers of an earlier phase on another grid.
 /// RK4 steps per control interval of the coarse first solve on a start of final time `t_f`, for
 /// the requested `spi`: a fifth of them, at least kCoarseMinSteps, and steps no longer than
 /// kCoarseMaxStepS (longer ones integrate the jet's wind-shear instability, growth time
@@ -107,12 +105,15 @@ int coarseStepsPerInterval(const PlanOptions& o, double t_f, int spi) {
   return std::max({kCoarseMinSteps, spi / kCoarseDivisor, static_cast<int>(std::ceil(interval_s / kCoarseMaxStepS))});
 }
 
-/// The stage's iterations are capped by `limits` when given (kMaxStageIterations otherwise).
+/// What one stage may spend at most (besides the plan's own deadline).
 struct StageLimits {
   int iterations = kMaxStageIterations;
-  int restoration_iterations = -1;  ///< -1: the backend's own
+  int restoration_iterations = -1;  ///< successive; -1: the backend's own
   double seconds = std::numeric_limits<double>::infinity();
 };
+
+/// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
+/// states), optionally with the multipliers of an earlier phase on another grid, within `limits`.
 
 PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& name, int steps_per_interval,
                        const WarmStart& start, const PhaseResult* earlier, const StageLimits& limits = {}) {
@@ -155,12 +156,21 @@ bool goodStart(const PhaseResult& p) {
   return p.solver.converged() || p.solver.max_violation <= kNearFeasibleViolation;
 }
 
+/// Whether a coarse phase ended kilometres from feasible with Ipopt unable to do better (local
+/// infeasibility, or its restoration phase failing): from that start the request is locally
+/// infeasible, and a finer grid only costs more of the same.
+bool farFromFeasible(const PhaseResult& p) {
+  const SolverStatus s = p.solver.status;
+  return s == SolverStatus::kInfeasible ||
+         (s == SolverStatus::kNumericalFailure && p.solver.max_violation > kInfeasibleViolation);
+}
+
 /// Whether the wind continuation applies: a request from the ground (within kGroundM of the
 /// lowest altitude; the guess's climb through the whole jet is what fails) in a wind (not calm
 /// air). A mid-flight replan from the guess that cannot start fails fast instead: the caller (a
 /// tracking controller) keeps its plan and asks again.
 constexpr double kGroundM = 100.0;
-bool windy(const PlanContext& c) {
+bool continuationApplies(const PlanContext& c) {
   const WindModelPtr& w = c.model.environment().wind;
   const bool from_ground = c.scenario.boundary.initial(kAltitude) <= c.scenario.bounds.altitude_min_m + kGroundM;
   return from_ground && w && w->name() != "none" && c.optimizer.environment().wind;
@@ -189,7 +199,7 @@ std::optional<PhaseResult> windContinuation(PlanContext& c, NlpSolver& solver, i
                                             SolverStatus& stopped) {
   reached = -1.0;
   stopped = SolverStatus::kConverged;
-  if (!windy(c)) return std::nullopt;
+  if (!continuationApplies(c)) return std::nullopt;
   const WindModelPtr wind = c.optimizer.environment().wind;
   std::deque<AirshipDynamics> models;  // outlive the transcriptions that reference them
   const auto scaled = [&](double lambda) -> const AirshipDynamics& {
@@ -499,9 +509,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         }
         if (continued) {
           coarse = std::move(continued);
-        } else if (windy(c) || (coarse && (coarse->solver.status == SolverStatus::kInfeasible ||
-                                           (coarse->solver.status == SolverStatus::kNumericalFailure &&
-                                            coarse->solver.max_violation > kInfeasibleViolation)))) {
+        } else if (continuationApplies(c) || (coarse && farFromFeasible(*coarse))) {
           // Neither start made the coarse problem feasible (or, without a continuation, the
           // coarse solve ended kilometres from feasible): the request may be infeasible (an
           // airspace the jet must leave), and the requested grid from the guess would only cost
@@ -515,7 +523,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
                 << coarse->solver.max_violation << ")";
           else
             msg << "the guidance law's guess never reached the station";
-          if (windy(c))
+          if (continuationApplies(c))
             msg << ", nor by continuation from calm air ("
                 << (reached < 0.0
                         ? std::string("not even in calm air")
