@@ -77,9 +77,8 @@ add_library(ascent_planner_core
   src/core/io/planner_defaults.cpp
   src/core/io/scenario_loader.cpp
   src/core/io/trajectory_csv.cpp
-  src/core/io/wind_profile_loader.cpp)
-# Flight (issue 12): the tracking LQR and controller, the simulator's truth model, wind and summary.
-target_sources(ascent_planner_core PRIVATE
+  src/core/io/wind_profile_loader.cpp
+  # Flight (issue 12): the tracking LQR and controller, the simulator's truth model, wind and summary.
   src/core/control/control_limits.cpp
   src/core/control/tracking_lqr.cpp
   src/core/control/tracking_controller.cpp
@@ -102,7 +101,7 @@ target_compile_options(ascent_plan PRIVATE -Wall -Wextra)
 # ROS node: a thin layer over the core; all message conversion lives in src/ros/ros_conversions.cpp.
 # It finds config/ through roslib (ROS_PACKAGE_PATH): the source tree in the devel space,
 # share/ascent_planner/config in an install space.
-add_library(ascent_planner_ros src/ros/ros_conversions.cpp src/ros/planner_node.cpp)
+add_library(ascent_planner_ros src/ros/ros_conversions.cpp src/ros/package_config.cpp src/ros/planner_node.cpp)
 target_include_directories(ascent_planner_ros PUBLIC include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(ascent_planner_ros PUBLIC ascent_planner_core ${catkin_LIBRARIES})
 target_compile_options(ascent_planner_ros PRIVATE -Wall -Wextra)
@@ -116,7 +115,6 @@ add_library(ascent_planner_flight src/ros/flight_conversions.cpp src/ros/planner
   src/ros/airship_sim_node.cpp src/ros/tracking_controller_node.cpp)
 target_include_directories(ascent_planner_flight PUBLIC include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(ascent_planner_flight PUBLIC ascent_planner_ros ascent_planner_core ${catkin_LIBRARIES})
-target_compile_definitions(ascent_planner_flight PRIVATE ASCENT_DEFAULT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 target_compile_options(ascent_planner_flight PRIVATE -Wall -Wextra)
 add_dependencies(ascent_planner_flight ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 add_executable(airship_sim_node src/ros/airship_sim_main.cpp)
@@ -201,7 +199,7 @@ if(CATKIN_ENABLE_TESTING)
     endif()
     add_rostest_gtest(test_${t}_ros test/${t}.test ${src})
     target_include_directories(test_${t}_ros PRIVATE include ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-    target_link_libraries(test_${t}_ros ascent_planner_core ${catkin_LIBRARIES})
+    target_link_libraries(test_${t}_ros ascent_planner_flight ${catkin_LIBRARIES})
     target_compile_definitions(test_${t}_ros PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
       ASCENT_TEST_PLAN_CSV="${PROJECT_SOURCE_DIR}/docs/figures/case2.csv")
     add_dependencies(test_${t}_ros airship_sim_node tracking_controller_node ascent_planner_node

@@ -1,23 +1,27 @@
 <launch>
   <!-- The closed loop in simulated time: the planner, the airship simulator (its own wind) and
-       the tracking controller. scripts/closed_loop runs it headless and prints the summary. -->
-  <arg name="scenario" default="case2"/>
+       the tracking controller. scripts/closed_loop runs it headless and prints the summary.
+       Every arg but `output` defaults to empty, which leaves the nodes' own defaults (README
+       "Flying the plan"): the scenario file's default scenario, the jet stream x1.0 without
+       turbulence, lockstep with no time cap, 1 s steps and commands, LQR + replanning, frame
+       "map", config/planner.yaml's max_solve_time. A given arg sets the parameter of that name. -->
+  <arg name="scenario" default=""/>
   <!-- the simulated wind: none | jet_stream | profile:<name> | file:<path>, times wind_scale,
        plus frozen turbulence of `turbulence` m/s RMS (0: off) seeded with `seed` -->
-  <arg name="sim_wind" default="jet_stream"/>
-  <arg name="wind_scale" default="1.0"/>
-  <arg name="turbulence" default="0.0"/>
-  <arg name="seed" default="0"/>
-  <arg name="controller" default="lqr_replan"/>  <!-- open_loop | lqr | lqr_replan -->
+  <arg name="sim_wind" default=""/>
+  <arg name="wind_scale" default=""/>
+  <arg name="turbulence" default=""/>
+  <arg name="seed" default=""/>
+  <arg name="controller" default=""/>  <!-- open_loop | lqr | lqr_replan -->
   <!-- lockstep: the simulator waits for each command (as fast as the loop runs, independent of
        the machine); time_factor caps simulated s per wall s (0: no cap; required without lockstep) -->
-  <arg name="lockstep" default="true"/>
-  <arg name="time_factor" default="0.0"/>
-  <arg name="step" default="1.0"/>
-  <arg name="control_period" default="1.0"/>
+  <arg name="lockstep" default=""/>
+  <arg name="time_factor" default=""/>
+  <arg name="step" default=""/>
+  <arg name="control_period" default=""/>
   <arg name="csv" default=""/>  <!-- the flown trajectory CSV, written when the flight ends -->
-  <arg name="frame_id" default="map"/>
-  <arg name="max_solve_time" default="180.0"/>
+  <arg name="frame_id" default=""/>
+  <arg name="max_solve_time" default=""/>
   <arg name="output" default="screen"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -32,26 +36,26 @@
   </include>
 
   <node pkg="ascent_planner" type="airship_sim_node" name="airship_sim" output="$(arg output)" required="true">
-    <param name="scenario" value="$(arg scenario)"/>
-    <param name="sim_wind" value="$(arg sim_wind)"/>
-    <param name="wind_scale" value="$(arg wind_scale)"/>
-    <param name="turbulence" value="$(arg turbulence)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="lockstep" value="$(arg lockstep)"/>
-    <param name="time_factor" value="$(arg time_factor)"/>
-    <param name="step" value="$(arg step)"/>
-    <param name="control_period" value="$(arg control_period)"/>
-    <param name="csv" value="$(arg csv)"/>
-    <param name="frame_id" value="$(arg frame_id)"/>
+    <param if="$(eval arg('scenario') != '')" name="scenario" type="str" value="$(arg scenario)"/>
+    <param if="$(eval arg('sim_wind') != '')" name="sim_wind" type="str" value="$(arg sim_wind)"/>
+    <param if="$(eval arg('wind_scale') != '')" name="wind_scale" type="double" value="$(arg wind_scale)"/>
+    <param if="$(eval arg('turbulence') != '')" name="turbulence" type="double" value="$(arg turbulence)"/>
+    <param if="$(eval arg('seed') != '')" name="seed" type="int" value="$(arg seed)"/>
+    <param if="$(eval arg('lockstep') != '')" name="lockstep" type="bool" value="$(arg lockstep)"/>
+    <param if="$(eval arg('time_factor') != '')" name="time_factor" type="double" value="$(arg time_factor)"/>
+    <param if="$(eval arg('step') != '')" name="step" type="double" value="$(arg step)"/>
+    <param if="$(eval arg('control_period') != '')" name="control_period" type="double" value="$(arg control_period)"/>
+    <param if="$(eval arg('csv') != '')" name="csv" type="str" value="$(arg csv)"/>
+    <param if="$(eval arg('frame_id') != '')" name="frame_id" type="str" value="$(arg frame_id)"/>
     <remap from="command" to="tracking_controller/command"/>
   </node>
 
   <node pkg="ascent_planner" type="tracking_controller_node" name="tracking_controller" output="$(arg output)"
         required="true">
-    <param name="scenario" value="$(arg scenario)"/>
-    <param name="controller" value="$(arg controller)"/>
-    <param name="lockstep" value="$(arg lockstep)"/>
-    <param name="frame_id" value="$(arg frame_id)"/>
+    <param if="$(eval arg('scenario') != '')" name="scenario" type="str" value="$(arg scenario)"/>
+    <param if="$(eval arg('controller') != '')" name="controller" type="str" value="$(arg controller)"/>
+    <param if="$(eval arg('lockstep') != '')" name="lockstep" type="bool" value="$(arg lockstep)"/>
+    <param if="$(eval arg('frame_id') != '')" name="frame_id" type="str" value="$(arg frame_id)"/>
     <remap from="state" to="airship_sim/state"/>
     <remap from="plan" to="ascent_planner/trajectory"/>
   </node>

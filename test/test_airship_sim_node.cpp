@@ -10,7 +10,6 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
-#include <rosgraph_msgs/Log.h>
 
 #include "ascent_planner/AirshipState.h"
 #include "ascent_planner/ControlCommand.h"
@@ -29,11 +28,6 @@ class Harness {
  public:
   Harness() {
     cmd_pub_ = nh_.advertise<ControlCommand>("command", 10);
-    state_sub_ = nh_.subscribe("airship_sim/state", 100, &Harness::onState, this);
-    odom_sub_ = nh_.subscribe("airship_sim/odometry", 100, &Harness::onOdometry, this);
-    clock_sub_ = nh_.subscribe("/clock", 100, &Harness::onClock, this);
-    summary_sub_ = nh_.subscribe("airship_sim/flight_summary", 1, &Harness::onSummary, this);
-    log_sub_ = nh_.subscribe("/rosout", 100, &Harness::onLog, this);
     spinner_.start();
   }
   template <typename Pred>
@@ -43,20 +37,13 @@ class Harness {
   std::optional<AirshipState> stateAt(double t) {
     std::optional<AirshipState> s;
     waitFor([&] {
-      for (const auto& m : states_)
-        if (m.header.stamp == ros::Time(t)) s = m;
+      if (const AirshipState* m = test::stampedAt(states_, t)) s = *m;
       return s.has_value();
     });
     return s;
   }
   void command(double stamp, const Control& u, bool final = false) {
-    ControlCommand c;
-    c.header.stamp = ros::Time(stamp);
-    c.throttle = u(kThrottle);
-    c.alpha = u(kAlpha);
-    c.bank = u(kBank);
-    c.final = final;
-    cmd_pub_.publish(c);
+    cmd_pub_.publish(flight_conversions::toCommand(u, ros::Time(stamp), final));
   }
   int logCount(const std::string& what) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -70,40 +57,20 @@ class Harness {
   std::mutex mutex_;
   std::vector<AirshipState> states_;
   std::vector<nav_msgs::Odometry> odometry_;
-  std::vector<double> clock_;
+  std::vector<rosgraph_msgs::Clock> clock_;
   std::vector<FlightSummary> summary_;
   std::vector<std::string> log_;
 
  private:
-  void onState(const AirshipState& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    states_.push_back(m);
-  }
-  void onOdometry(const nav_msgs::Odometry& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    odometry_.push_back(m);
-  }
-  void onClock(const rosgraph_msgs::Clock& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    clock_.push_back(m.clock.toSec());
-  }
-  void onSummary(const FlightSummary& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    summary_.push_back(m);
-  }
-  void onLog(const rosgraph_msgs::Log& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (m.name.find("airship_sim") != std::string::npos) log_.push_back(m.msg);
-  }
-  ros::Subscriber state_sub_, odom_sub_, clock_sub_, summary_sub_, log_sub_;
+  ros::Subscriber state_sub_ = test::record(nh_, "airship_sim/state", mutex_, states_);
+  ros::Subscriber odom_sub_ = test::record(nh_, "airship_sim/odometry", mutex_, odometry_);
+  ros::Subscriber clock_sub_ = test::record(nh_, "/clock", mutex_, clock_);
+  ros::Subscriber summary_sub_ = test::record(nh_, "airship_sim/flight_summary", mutex_, summary_, 1);
+  ros::Subscriber log_sub_ = test::recordLog(nh_, "airship_sim", mutex_, log_);
   ros::AsyncSpinner spinner_{2};
 };
 
-State toState(const AirshipState& m) {
-  State x;
-  x << m.speed, m.gamma, m.heading, m.north, m.east, m.altitude;
-  return x;
-}
+using flight_conversions::toState;
 
 }  // namespace
 
@@ -121,7 +88,7 @@ TEST(AirshipSimNode, FliesInLockstepSaturatesAndEndsTheFlight) {
   EXPECT_EQ(toState(*s0), scenario.boundary.initial);
   EXPECT_NEAR(s0->wind_east, 1.2 * -0.4127, 1e-3);  // the simulated wind at the airship
   ASSERT_TRUE(h.waitFor([&] { return h.states_.size() >= 2 && !h.odometry_.empty() && !h.clock_.empty(); }));
-  EXPECT_DOUBLE_EQ(h.clock_.back(), 0.0);
+  EXPECT_DOUBLE_EQ(h.clock_.back().clock.toSec(), 0.0);
   {
     std::lock_guard<std::mutex> lock(h.mutex_);
     const auto& o = h.odometry_.front();

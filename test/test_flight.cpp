@@ -4,6 +4,7 @@
 #include <fstream>
 #include <memory>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
@@ -223,6 +224,30 @@ TEST(TrackingController, ParsesTheControllerNames) {
   TrackingControllerOptions o;
   o.blend_time_s = -1.0;
   EXPECT_THROW(TrackingController(jetModel(), case2(), o), std::invalid_argument);
+}
+
+TEST(TrackingController, ValidatesEveryScalarOptionByItsParameterName) {
+  std::set<std::string> names;
+  for (const TrackingScalarOption& s : trackingScalarOptions()) {
+    EXPECT_TRUE(names.insert(s.param).second) << s.param;
+    TrackingControllerOptions o;
+    EXPECT_NO_THROW(validate(o)) << s.param;  // the defaults are valid
+    for (double bad : {-1.0, std::nan(""), double(INFINITY)}) {
+      o.*s.field = bad;
+      try {
+        validate(o);
+        ADD_FAILURE() << s.param << " = " << bad << " accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(s.param), std::string::npos) << e.what();
+      }
+    }
+    o.*s.field = 0.0;
+    if (s.positive)
+      EXPECT_THROW(validate(o), std::invalid_argument) << s.param;
+    else
+      EXPECT_NO_THROW(validate(o)) << s.param;
+  }
+  EXPECT_EQ(names.size(), 13u);  // every double of TrackingControllerOptions but the LQR weights
 }
 
 TEST(TrackingController, AsksForTheFirstPlanAndKeepsThePreviousOneOnABadPlan) {

@@ -106,6 +106,14 @@ class PlanningCommands(unittest.TestCase):
             self.assertNotEqual(r.returncode, 0, args)
             self.assertIn(why, r.stdout + r.stderr, args)
 
+    def test_bench_and_sweep_reject_the_flags_they_do_not_honour(self):
+        # They plan the scenarios' own winds; --hold-wind is solve's.
+        for cmd in ("bench", "sweep"):
+            for args in (["--wind", "none"], ["--wind-profile", __file__], ["--hold-wind"]):
+                r = run(cmd, "--quiet", *args)
+                self.assertNotEqual(r.returncode, 0, (cmd, args))
+                self.assertIn(args[0], r.stdout + r.stderr, (cmd, args))
+
     def test_sweep_prints_its_summary_and_writes_one_row_per_request(self):
         with tempfile.TemporaryDirectory() as d:
             csv = os.path.join(d, "sweep.csv")

@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Log.h>
 
 #include "ascent_planner/AirshipState.h"
 #include "ascent_planner/ControlCommand.h"
@@ -42,10 +41,6 @@ class Harness {
   Harness() {
     state_pub_ = nh_.advertise<AirshipState>("state", 10);
     plan_pub_ = nh_.advertise<PlanTrajectory>("plan", 1, true);
-    cmd_sub_ = nh_.subscribe("tracking_controller/command", 100, &Harness::onCommand, this);
-    gains_sub_ = nh_.subscribe("tracking_controller/feedback_gains", 10, &Harness::onGains, this);
-    status_sub_ = nh_.subscribe("tracking_controller/status", 100, &Harness::onStatus, this);
-    log_sub_ = nh_.subscribe("/rosout", 100, &Harness::onLog, this);
     spinner_.start();
     for (int i = 0; i < 100 && (state_pub_.getNumSubscribers() == 0 || cmd_sub_.getNumPublishers() == 0); ++i)
       ros::WallDuration(0.1).sleep();
@@ -56,11 +51,10 @@ class Harness {
   }
   /// Publishes a state and returns the command that answers it.
   std::optional<ControlCommand> answer(double t, const State& x) {
-    state_pub_.publish(test::stateMessage(t, x));
+    state_pub_.publish(test::stateMessage(*fixture().model, t, x));
     std::optional<ControlCommand> c;
     waitFor([&] {
-      for (const auto& m : commands_)
-        if (m.header.stamp == ros::Time(t)) c = m;
+      if (const ControlCommand* m = test::stampedAt(commands_, t)) c = *m;
       return c.has_value();
     });
     return c;
@@ -81,23 +75,10 @@ class Harness {
   std::vector<std::string> log_;
 
  private:
-  void onCommand(const ControlCommand& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    commands_.push_back(m);
-  }
-  void onGains(const FeedbackGains& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    gains_.push_back(m);
-  }
-  void onStatus(const TrackingStatus& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    status_.push_back(m);
-  }
-  void onLog(const rosgraph_msgs::Log& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (m.name.find("tracking_controller") != std::string::npos) log_.push_back(m.msg);
-  }
-  ros::Subscriber cmd_sub_, gains_sub_, status_sub_, log_sub_;
+  ros::Subscriber cmd_sub_ = test::record(nh_, "tracking_controller/command", mutex_, commands_);
+  ros::Subscriber gains_sub_ = test::record(nh_, "tracking_controller/feedback_gains", mutex_, gains_, 10);
+  ros::Subscriber status_sub_ = test::record(nh_, "tracking_controller/status", mutex_, status_);
+  ros::Subscriber log_sub_ = test::recordLog(nh_, "tracking_controller", mutex_, log_);
   ros::AsyncSpinner spinner_{2};
 };
 
@@ -119,12 +100,12 @@ TEST(TrackingControllerNode, FliesAPlanFromTheTopicAndHandlesBadInput) {
   reference.adoptPlan(f.plan, 0.0);
 
   // No plan yet: a state gets no command.
-  h.state_pub_.publish(test::stateMessage(0.0, f.plan.states[0]));
+  h.state_pub_.publish(test::stateMessage(*f.model, 0.0, f.plan.states[0]));
   ros::WallDuration(0.5).sleep();
   EXPECT_EQ(h.commandsFor(0.0), 0);
 
   // The plan on the topic: its gains are published, 3 x 6 per step, the core's values.
-  h.plan_pub_.publish(test::planMessage(f.plan));
+  h.plan_pub_.publish(test::planMessage(*f.model, f.plan));
   ASSERT_TRUE(h.waitFor([&] { return !h.gains_.empty(); }));
   {
     const FeedbackGains g = h.gains_.front();
@@ -156,11 +137,11 @@ TEST(TrackingControllerNode, FliesAPlanFromTheTopicAndHandlesBadInput) {
   one.time_s = {0.0};
   one.states = {f.plan.states[0]};
   one.controls = {f.plan.controls[0]};
-  h.plan_pub_.publish(test::planMessage(one));
-  Trajectory nan = f.plan;
-  nan.states[100](kSpeed) = std::nan("");
+  h.plan_pub_.publish(test::planMessage(*f.model, one));
+  PlanTrajectory nan = test::planMessage(*f.model, f.plan);
+  nan.speed[100] = std::nan("");
   ros::WallDuration(0.3).sleep();
-  h.plan_pub_.publish(test::planMessage(nan));
+  h.plan_pub_.publish(nan);
   EXPECT_TRUE(h.waitFor([&] {
     int n = 0;
     for (const auto& l : h.log_) n += l.find("rejected") != std::string::npos;

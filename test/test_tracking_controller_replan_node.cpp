@@ -34,7 +34,7 @@ class FakePlanner {
   explicit FakePlanner(ros::NodeHandle& nh) {
     srv_ = nh.advertiseService("/plan_ascent", &FakePlanner::plan, this);
     plan_pub_ = nh.advertise<PlanTrajectory>("/ascent_planner/trajectory", 1, true);
-    wind_sub_ = nh.subscribe("/ascent_planner/wind_profile", 1, &FakePlanner::onWind, this);
+    wind_sub_ = test::record(nh, "/ascent_planner/wind_profile", mutex_, winds_, 1);
   }
   /// Lets the oldest waiting request return `response` (publishing its plan first, as the planner does).
   void answer(const PlanAscent::Response& response) {
@@ -61,10 +61,6 @@ class FakePlanner {
     if (res.success) plan_pub_.publish(res.trajectory);  // the echo the controller must ignore
     return true;
   }
-  void onWind(const WindProfile& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    winds_.push_back(m);
-  }
   ros::ServiceServer srv_;
   ros::Publisher plan_pub_;
   ros::Subscriber wind_sub_;
@@ -77,12 +73,9 @@ class FakePlanner {
 
 class Harness {
  public:
-  Harness() {
+  explicit Harness(const AirshipDynamics& model) : model_(model) {
     state_pub_ = nh_.advertise<AirshipState>("state", 10);
     wind_pub_ = nh_.advertise<WindProfile>("tracking_controller/wind_profile", 1, true);
-    cmd_sub_ = nh_.subscribe("tracking_controller/command", 100, &Harness::onCommand, this);
-    gains_sub_ = nh_.subscribe("tracking_controller/feedback_gains", 10, &Harness::onGains, this);
-    status_sub_ = nh_.subscribe("tracking_controller/status", 100, &Harness::onStatus, this);
     spinner_.start();
     for (int i = 0; i < 100 && state_pub_.getNumSubscribers() == 0; ++i) ros::WallDuration(0.1).sleep();
   }
@@ -91,44 +84,33 @@ class Harness {
     return test::waitFor(nullptr, pred, seconds);
   }
   void state(double t, const State& x, double wind_east = 3.0, double wind_north = -1.0) {
-    state_pub_.publish(test::stateMessage(t, x, wind_east, wind_north));
+    state_pub_.publish(test::stateMessage(model_, t, x, wind_east, wind_north));
   }
   bool commanded(double t) {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& c : commands_)
-      if (c.header.stamp == ros::Time(t)) return true;
-    return false;
+    return test::stampedAt(commands_, t) != nullptr;
   }
   std::size_t gains() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return gains_;
+    return gains_.size();
   }
   TrackingStatus lastStatus() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return status_;
+    return status_.empty() ? TrackingStatus() : status_.back();
   }
 
   ros::NodeHandle nh_;
   ros::Publisher state_pub_, wind_pub_;
 
  private:
-  void onCommand(const ControlCommand& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    commands_.push_back(m);
-  }
-  void onGains(const FeedbackGains&) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++gains_;
-  }
-  void onStatus(const TrackingStatus& m) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    status_ = m;
-  }
+  const AirshipDynamics& model_;
   std::mutex mutex_;
   std::vector<ControlCommand> commands_;
-  std::size_t gains_ = 0;
-  TrackingStatus status_;
-  ros::Subscriber cmd_sub_, gains_sub_, status_sub_;
+  std::vector<FeedbackGains> gains_;
+  std::vector<TrackingStatus> status_;
+  ros::Subscriber cmd_sub_ = test::record(nh_, "tracking_controller/command", mutex_, commands_);
+  ros::Subscriber gains_sub_ = test::record(nh_, "tracking_controller/feedback_gains", mutex_, gains_, 10);
+  ros::Subscriber status_sub_ = test::record(nh_, "tracking_controller/status", mutex_, status_);
   ros::AsyncSpinner spinner_{3};
 };
 
@@ -140,7 +122,7 @@ TEST(TrackingControllerNode, ReplansAsynchronouslyAndHoldsTheClockOnlyAtTheSwitc
   const AirshipDynamics model(config.model, makeWind(config.wind, "jet_stream"));
   const Trajectory plan =
       simulate(model, scenario.boundary.initial, readControlScheduleCsv(ASCENT_TEST_PLAN_CSV), 8000);
-  Harness h;
+  Harness h(model);
   FakePlanner planner(h.nh_);
 
   // The first state asks for the first plan, from that state; no command before it is in.
@@ -159,7 +141,7 @@ TEST(TrackingControllerNode, ReplansAsynchronouslyAndHoldsTheClockOnlyAtTheSwitc
   PlanAscent::Response ok;
   ok.success = true;
   ok.status_text = "FTOL_REACHED";
-  ok.trajectory = test::planMessage(plan, ros::Time(0.0));
+  ok.trajectory = test::planMessage(model, plan, ros::Time(0.0));
   planner.answer(ok);
   ASSERT_TRUE(h.waitFor([&] { return h.commanded(0.0); }));
   ros::WallDuration(0.5).sleep();

@@ -22,7 +22,9 @@
 #include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/planner/ascent_planner.h"
 #include "ascent_planner/vehicle/trim_solver.h"
-#include "cli_common.h"
+#include "model_report.h"
+#include "plan_json.h"
+#include "sweep.h"
 
 using namespace ascent_planner;
 using nlohmann::json;
@@ -34,9 +36,16 @@ struct CommonOptions {
   std::string wind;
 };
 
-void addCommon(CLI::App* sub, CommonOptions& o) {
+/// --config, which every subcommand takes.
+void addConfig(CLI::App* sub, CommonOptions& o) {
   sub->add_option("--config", o.config, "model configuration YAML (default: the package's config/via200.yaml)")
       ->check(CLI::ExistingFile);
+}
+
+/// --config, --wind and --wind-profile: for the subcommands that fly or print one wind (bench and
+/// sweep plan the scenarios' own winds and take --config only).
+void addCommon(CLI::App* sub, CommonOptions& o) {
+  addConfig(sub, o);
   sub->add_option("--wind", o.wind,
                   "wind model: none, jet_stream, profile:<name> or file:<path> (default: the config's wind.default)");
   sub->add_option_function<std::string>(
@@ -213,7 +222,6 @@ void addSolveOptions(CLI::App* sub, SolveOptions& s, const std::vector<std::stri
   sub->add_option("--max-time-s", s.max_time_s, "wall-clock limit of one plan, s (default: config/planner.yaml)")
       ->capture_default_str();
   sub->add_flag("--quiet", s.quiet, "no progress on stderr");
-  sub->add_flag("--hold-wind", s.hold_wind, "allow a wind profile that stops below the target (hold its last value)");
 }
 
 std::string scenariosPath(const SolveOptions& s) {
@@ -392,6 +400,8 @@ int main(int argc, char** argv) {
   addSolveOptions(solve, solve_s, {"ipopt", "slsqp"});
   solve->add_option("--scenario", solve_s.scenario, "scenario name (default: the file's default)");
   solve->add_option("--csv", solve_s.csv, "write the trajectory CSV here");
+  solve->add_flag("--hold-wind", solve_s.hold_wind,
+                  "allow a wind profile that stops below the target (hold its last value)");
 
   CommonOptions wind_o;
   double wind_step = 100.0;
@@ -405,7 +415,7 @@ int main(int argc, char** argv) {
   int bench_repeat = 1;
   CLI::App* bench = app.add_subcommand(
       "bench", "solve cases 1-4 from a cold start with each backend and print a timing table (Markdown)");
-  addCommon(bench, bench_o);
+  addConfig(bench, bench_o);
   bench_s.solver = "all";
   addSolveOptions(bench, bench_s, {"ipopt", "slsqp", "all"});
   bench->add_option("--repeat", bench_repeat, "runs per case (default 1)")->check(CLI::PositiveNumber);
@@ -415,7 +425,7 @@ int main(int argc, char** argv) {
   cli::SweepOptions sweep_w;
   CLI::App* sweep = app.add_subcommand(
       "sweep", "plan a generated set of requests (stations, headings, weights, winds, replans, soundings); Markdown");
-  addCommon(sweep, sweep_o);
+  addConfig(sweep, sweep_o);
   addSolveOptions(sweep, sweep_s, {"ipopt", "slsqp"});
   sweep
       ->add_option("--count", sweep_w.count,

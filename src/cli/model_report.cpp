@@ -1,3 +1,5 @@
+#include "model_report.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -6,7 +8,6 @@
 #include "ascent_planner/dynamics/control_schedule.h"
 #include "ascent_planner/dynamics/simulation.h"
 #include "ascent_planner/vehicle/trim_solver.h"
-#include "cli_common.h"
 
 namespace ascent_planner {
 namespace cli {

@@ -1,8 +1,8 @@
+#include "plan_json.h"
+
 #include <chrono>
 #include <cstdio>
 #include <ostream>
-
-#include "cli_common.h"
 
 namespace ascent_planner {
 namespace cli {

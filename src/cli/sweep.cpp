@@ -1,5 +1,7 @@
 // ascent_plan sweep: requests the paper never made, generated reproducibly, each planned and
 // re-checked; the table of docs/BENCHMARKS.md.
+#include "sweep.h"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -11,7 +13,6 @@
 #include <sstream>
 
 #include "ascent_planner/planner/trajectory_verifier.h"
-#include "cli_common.h"
 
 namespace ascent_planner {
 namespace cli {

@@ -12,24 +12,22 @@
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/trajectory_csv.h"
 #include "ascent_planner/ros/flight_conversions.h"
+#include "ascent_planner/ros/package_config.h"
 #include "ascent_planner/sim/flight_outcome.h"
 #include "ascent_planner/sim/sim_wind.h"
 
 namespace ascent_planner {
 
-namespace {
-std::string packageConfigDir() { return ASCENT_DEFAULT_CONFIG_DIR; }
-}  // namespace
-
 AirshipSimNode::AirshipSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-  const std::string config_file = pnh_.param<std::string>("config_file", packageConfigDir() + "/via200.yaml");
-  const std::string scenarios_file = pnh_.param<std::string>("scenarios_file", packageConfigDir() + "/scenarios.yaml");
+  const std::string config_file = pnh_.param<std::string>("config_file", packageConfigFile(kModelConfigFile));
+  const std::string scenarios_file = pnh_.param<std::string>("scenarios_file", packageConfigFile(kScenariosFile));
   const PlannerConfig config = loadConfig(config_file);  // throws InputError: main() reports it and exits
-  scenario_ = loadScenarios(scenarios_file, config).get(pnh_.param<std::string>("scenario", "case2"));
+  const ScenarioSet scenarios = loadScenarios(scenarios_file, config);
+  scenario_ = scenarios.get(pnh_.param<std::string>("scenario", scenarios.default_name));
   SimWindSpec wind;
-  wind.source = pnh_.param<std::string>("sim_wind", "jet_stream");
-  wind.scale = pnh_.param("wind_scale", 1.0);
-  wind.turbulence_rms_mps = pnh_.param("turbulence", 0.0);
+  wind.source = pnh_.param<std::string>("sim_wind", wind.source);
+  wind.scale = pnh_.param("wind_scale", wind.scale);
+  wind.turbulence_rms_mps = pnh_.param("turbulence", wind.turbulence_rms_mps);
   const int seed = pnh_.param("seed", 0);
   if (seed < 0) throw std::invalid_argument("~seed must be >= 0");
   wind.seed = static_cast<std::uint64_t>(seed);
@@ -42,7 +40,7 @@ AirshipSimNode::AirshipSimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh
   resend_period_s_ = pnh_.param("resend_period", 0.5);
   max_flight_time_s_ = pnh_.param("max_flight_time", 43200.0);
   csv_ = pnh_.param<std::string>("csv", "");
-  frame_id_ = pnh_.param<std::string>("frame_id", "map");
+  frame_id_ = pnh_.param<std::string>("frame_id", kDefaultFrameId);
   child_frame_id_ = pnh_.param<std::string>("child_frame_id", "airship");
   if (!(control_period_s_ > 0.0 && std::isfinite(control_period_s_)))
     throw std::invalid_argument("~control_period must be positive");

@@ -8,12 +8,12 @@
 #include <type_traits>
 
 #include <nav_msgs/Path.h>
-#include <ros/package.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/io/planner_defaults.h"
+#include "ascent_planner/ros/package_config.h"
 #include "ascent_planner/ros/ros_conversions.h"
 
 namespace ascent_planner {
@@ -24,17 +24,6 @@ using Response = PlanAscent::Response;
 
 void require(const std::string& why, const std::string& name) {
   if (!why.empty()) throw std::invalid_argument(name + ": " + why);
-}
-
-/// The package's config/ directory: the source tree in a devel space, share/ascent_planner/config
-/// in an install space (whichever ROS_PACKAGE_PATH finds).
-std::string packageConfigDir() {
-  const std::string share = ros::package::getPath("ascent_planner");
-  if (share.empty())
-    throw std::invalid_argument(
-        "the package ascent_planner is not on ROS_PACKAGE_PATH (source its setup.bash) or set ~config_file, "
-        "~scenarios_file and ~planner_file");
-  return share + "/config";
 }
 
 double secondsSince(const ros::WallTime& t) { return (ros::WallTime::now() - t).toSec(); }
@@ -126,7 +115,7 @@ void PlannerNode::readParameters() {
   };
   const auto file = [&](const std::string& name, const std::string& default_name) {
     std::string path;
-    return get(name, path, "a string (a file path)") ? path : packageConfigDir() + "/" + default_name;
+    return get(name, path, "a string (a file path)") ? path : packageConfigFile(default_name);
   };
   const auto named = [](const std::string& name, const auto& load) {
     try {
@@ -135,9 +124,9 @@ void PlannerNode::readParameters() {
       throw std::invalid_argument("~" + name + ": " + e.what());
     }
   };
-  const std::string config_file = file("config_file", "via200.yaml");
-  const std::string scenarios_file = file("scenarios_file", "scenarios.yaml");
-  const std::string planner_file = file("planner_file", "planner.yaml");
+  const std::string config_file = file("config_file", kModelConfigFile);
+  const std::string scenarios_file = file("scenarios_file", kScenariosFile);
+  const std::string planner_file = file("planner_file", kPlannerDefaultsFile);
   config_ = named("config_file", [&] { return loadConfig(config_file); });
   scenarios_ = named("scenarios_file", [&] { return loadScenarios(scenarios_file, config_); });
   defaults_ = named("planner_file", [&] { return loadPlannerDefaults(planner_file); });
@@ -145,7 +134,7 @@ void PlannerNode::readParameters() {
   default_scenario_ = scenarios_.default_name;
   get("default_scenario", default_scenario_, "a string");
   named("default_scenario", [&] { return scenarios_.get(default_scenario_); });
-  frame_id_ = "map";
+  frame_id_ = kDefaultFrameId;
   get("frame_id", frame_id_, "a string");
   if (frame_id_.empty() || frame_id_[0] == '/' || frame_id_ == ros_conversions::kReferenceFrame)
     throw std::invalid_argument("~frame_id: must be a tf2 frame name (not empty, no leading '/', not '" +

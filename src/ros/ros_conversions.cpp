@@ -75,11 +75,15 @@ PlanControls toPlanControls(const AirshipDynamics& model, const PlanResult& plan
 
 PlanTrajectory toTrajectory(const AirshipDynamics& model, const PlanResult& plan, const std::string& frame_id,
                             const ros::Time& start) {
+  return toTrajectory(model, plan.trajectory, plan.scenario.name, frame_id, start);
+}
+
+PlanTrajectory toTrajectory(const AirshipDynamics& model, const Trajectory& tr, const std::string& scenario,
+                            const std::string& frame_id, const ros::Time& start) {
   PlanTrajectory m;
   m.header.frame_id = frame_id;
   m.header.stamp = start;
-  m.scenario = plan.scenario.name;
-  const Trajectory& tr = plan.trajectory;
+  m.scenario = scenario;
   for (std::size_t k = 0; k < tr.size(); ++k) {
     const State& x = tr.states[k];
     const Control& u = tr.controls[k];

@@ -12,11 +12,11 @@
 #include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/ros/flight_conversions.h"
+#include "ascent_planner/ros/package_config.h"
 
 namespace ascent_planner {
 
 namespace {
-std::string packageConfigDir() { return ASCENT_DEFAULT_CONFIG_DIR; }
 
 /// Simulated seconds between two rebuilds of the wind estimate (a level flown is known thereafter).
 constexpr double kWindRefreshPeriodS = 60.0;
@@ -34,34 +34,24 @@ Eigen::Matrix<double, N, 1> vectorParam(ros::NodeHandle& pnh, const std::string&
 }  // namespace
 
 TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-  const std::string config_file = pnh_.param<std::string>("config_file", packageConfigDir() + "/via200.yaml");
-  const std::string scenarios_file = pnh_.param<std::string>("scenarios_file", packageConfigDir() + "/scenarios.yaml");
+  const std::string config_file = pnh_.param<std::string>("config_file", packageConfigFile(kModelConfigFile));
+  const std::string scenarios_file = pnh_.param<std::string>("scenarios_file", packageConfigFile(kScenariosFile));
   config_ = loadConfig(config_file);  // throws InputError: main() reports it and exits
   const ScenarioSet scenarios = loadScenarios(scenarios_file, config_);
   scenario_ = scenarios.get(pnh_.param<std::string>("scenario", scenarios.default_name));
-  options_.mode = parseTrackingMode(pnh_.param<std::string>("controller", "lqr_replan"));
+  options_.mode = parseTrackingMode(pnh_.param<std::string>("controller", name(options_.mode)));
   options_.weights.state_scale = vectorParam<kStateDim>(pnh_, "state_scale", options_.weights.state_scale);
   options_.weights.control_scale = vectorParam<kControlDim>(pnh_, "control_scale", options_.weights.control_scale);
   options_.weights.terminal_weight_s = pnh_.param("terminal_weight_s", options_.weights.terminal_weight_s);
-  options_.replan_position_error_m = pnh_.param("replan_position_error", options_.replan_position_error_m);
-  options_.replan_altitude_error_m = pnh_.param("replan_altitude_error", options_.replan_altitude_error_m);
-  options_.replan_lead_time_s = pnh_.param("replan_lead_time", options_.replan_lead_time_s);
-  options_.min_replan_interval_s = pnh_.param("min_replan_interval", options_.min_replan_interval_s);
-  options_.min_replan_horizon_s = pnh_.param("min_replan_horizon", options_.min_replan_horizon_s);
-  options_.blend_time_s = pnh_.param("blend_time", options_.blend_time_s);
-  options_.final_approach_s = pnh_.param("final_approach", options_.final_approach_s);
-  options_.final_position_error_m = pnh_.param("final_position_error", options_.final_position_error_m);
-  options_.final_altitude_error_m = pnh_.param("final_altitude_error", options_.final_altitude_error_m);
-  options_.final_replan_interval_s = pnh_.param("final_replan_interval", options_.final_replan_interval_s);
-  options_.feedback_position_limit_m = pnh_.param("feedback_position_limit", options_.feedback_position_limit_m);
-  options_.feedback_altitude_limit_m = pnh_.param("feedback_altitude_limit", options_.feedback_altitude_limit_m);
+  for (const TrackingScalarOption& o : trackingScalarOptions())
+    options_.*o.field = pnh_.param(o.param, options_.*o.field);
   validate(options_);  // throws std::invalid_argument naming the option
   lockstep_ = pnh_.param("lockstep", true);
   plan_on_start_ = pnh_.param("plan_on_start", true);
   hold_wind_ = pnh_.param("hold_wind", false);
   state_timeout_s_ = pnh_.param("state_timeout", 2.0);
   if (!(state_timeout_s_ > 0.0)) throw std::invalid_argument("~state_timeout must be positive");
-  frame_id_ = pnh_.param<std::string>("frame_id", "map");
+  frame_id_ = pnh_.param<std::string>("frame_id", kDefaultFrameId);
 
   base_model_ = std::make_shared<AirshipDynamics>(config_.model, makeWind(config_.wind, scenario_.wind));
   estimate_wind_ = pnh_.param("estimate_wind", true);

@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ascent_planner/control/control_limits.h"
 #include "ascent_planner/control/tracking_lqr.h"
@@ -67,7 +68,17 @@ struct TrackingControllerOptions {
   double prediction_step_s = 1.0;
 };
 
-/// @throws std::invalid_argument naming the option.
+/// A scalar of TrackingControllerOptions as a node reads it and validate() checks it: the name of
+/// its (private) node parameter, the field, and whether it must be > 0 (else >= 0).
+struct TrackingScalarOption {
+  const char* param;
+  double TrackingControllerOptions::*field;
+  bool positive;
+};
+/// Every scalar of TrackingControllerOptions, once: tracking_controller_node reads each as `~param`.
+const std::vector<TrackingScalarOption>& trackingScalarOptions();
+
+/// @throws std::invalid_argument naming the option's parameter.
 void validate(const TrackingControllerOptions& o);
 
 /// What triggers a replan at a given point of the plan (TrackingControllerOptions).

@@ -34,8 +34,12 @@ geometry_msgs::Quaternion toEnuOrientation(const State& x);
 /// One pose per RK4 step; header.stamp = plan start + time from start. Header set even if empty.
 nav_msgs::Path toPath(const Trajectory& traj, const std::string& frame_id, const ros::Time& start);
 PlanControls toPlanControls(const AirshipDynamics& model, const PlanResult& plan);
+/// The plan's states, controls and the model's quantities along them (wind, thrust, climb rate).
 PlanTrajectory toTrajectory(const AirshipDynamics& model, const PlanResult& plan, const std::string& frame_id,
                             const ros::Time& start);
+/// The same for a bare trajectory `tr` of scenario `scenario`.
+PlanTrajectory toTrajectory(const AirshipDynamics& model, const Trajectory& tr, const std::string& scenario,
+                            const std::string& frame_id, const ros::Time& start);
 
 /// One point of a MultiDOFJointTrajectory at (x, u), time_from_start t: the ENU pose of toPath,
 /// the inertial velocity (air velocity plus wind) and acceleration in ENU, and the angular

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "ascent_planner/dynamics/rk4_integrator.h"
 
@@ -12,46 +13,54 @@ namespace {
 constexpr double kTimeEps = 1e-9;  // s: "at or after" on the controller's clock
 }
 
+namespace {
+/// Every controller and its name (the node's `~controller`, scripts/closed_loop's --controller).
+constexpr std::pair<TrackingMode, const char*> kModeNames[] = {
+    {TrackingMode::kOpenLoop, "open_loop"}, {TrackingMode::kLqr, "lqr"}, {TrackingMode::kLqrReplan, "lqr_replan"}};
+}  // namespace
+
 TrackingMode parseTrackingMode(const std::string& n) {
-  if (n == "open_loop") return TrackingMode::kOpenLoop;
-  if (n == "lqr") return TrackingMode::kLqr;
-  if (n == "lqr_replan") return TrackingMode::kLqrReplan;
-  throw std::invalid_argument("unknown controller '" + n + "' (known: open_loop, lqr, lqr_replan)");
+  std::string known;
+  for (const auto& [mode, mode_name] : kModeNames) {
+    if (n == mode_name) return mode;
+    known += (known.empty() ? "" : ", ") + std::string(mode_name);
+  }
+  throw std::invalid_argument("unknown controller '" + n + "' (known: " + known + ")");
 }
 
 const char* name(TrackingMode m) {
-  switch (m) {
-    case TrackingMode::kOpenLoop:
-      return "open_loop";
-    case TrackingMode::kLqr:
-      return "lqr";
-    case TrackingMode::kLqrReplan:
-      return "lqr_replan";
-  }
+  for (const auto& [mode, mode_name] : kModeNames)
+    if (mode == m) return mode_name;
   return "?";
+}
+
+const std::vector<TrackingScalarOption>& trackingScalarOptions() {
+  using O = TrackingControllerOptions;
+  static const std::vector<TrackingScalarOption> options = {
+      {"replan_position_error", &O::replan_position_error_m, true},
+      {"replan_altitude_error", &O::replan_altitude_error_m, true},
+      {"replan_lead_time", &O::replan_lead_time_s, false},
+      {"min_replan_interval", &O::min_replan_interval_s, false},
+      {"min_replan_horizon", &O::min_replan_horizon_s, false},
+      {"blend_time", &O::blend_time_s, false},
+      {"final_approach", &O::final_approach_s, false},
+      {"final_position_error", &O::final_position_error_m, true},
+      {"final_altitude_error", &O::final_altitude_error_m, true},
+      {"final_replan_interval", &O::final_replan_interval_s, false},
+      {"feedback_position_limit", &O::feedback_position_limit_m, false},
+      {"feedback_altitude_limit", &O::feedback_altitude_limit_m, false},
+      {"prediction_step", &O::prediction_step_s, true},
+  };
+  return options;
 }
 
 void validate(const TrackingControllerOptions& o) {
   validate(o.weights);
-  auto positive = [](double v, const char* what) {
-    if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(std::string(what) + " must be positive");
-  };
-  auto non_negative = [](double v, const char* what) {
-    if (!(std::isfinite(v) && v >= 0.0)) throw std::invalid_argument(std::string(what) + " must be >= 0");
-  };
-  positive(o.replan_position_error_m, "replan_position_error_m");
-  positive(o.replan_altitude_error_m, "replan_altitude_error_m");
-  non_negative(o.replan_lead_time_s, "replan_lead_time_s");
-  non_negative(o.min_replan_interval_s, "min_replan_interval_s");
-  non_negative(o.min_replan_horizon_s, "min_replan_horizon_s");
-  non_negative(o.final_approach_s, "final_approach_s");
-  positive(o.final_position_error_m, "final_position_error_m");
-  positive(o.final_altitude_error_m, "final_altitude_error_m");
-  non_negative(o.final_replan_interval_s, "final_replan_interval_s");
-  non_negative(o.blend_time_s, "blend_time_s");
-  non_negative(o.feedback_position_limit_m, "feedback_position_limit_m");
-  non_negative(o.feedback_altitude_limit_m, "feedback_altitude_limit_m");
-  positive(o.prediction_step_s, "prediction_step_s");
+  for (const TrackingScalarOption& s : trackingScalarOptions()) {
+    const double v = o.*s.field;
+    if (!std::isfinite(v) || v < 0.0 || (s.positive && v == 0.0))
+      throw std::invalid_argument(std::string(s.param) + (s.positive ? " must be positive" : " must be >= 0"));
+  }
 }
 
 TrackingController::TrackingController(std::shared_ptr<const AirshipDynamics> model, const Scenario& scenario,
