@@ -70,6 +70,7 @@ add_library(ascent_planner_core
   src/core/nlp/optimality_check.cpp
   src/core/transcription/interval_rollout.cpp
   src/core/transcription/multiple_shooting.cpp
+  src/core/transcription/timed_multipliers.cpp
   src/core/planner/initial_guess.cpp
   src/core/planner/trajectory_verifier.cpp
   src/core/planner/ascent_planner.cpp

@@ -157,6 +157,68 @@ TEST(Transcription, EveryStepRowsAndNodeBoundsAreTheConstraintSet) {
   EXPECT_NEAR(MultipleShooting(m, sc, exact).variableUpper()(x1 + kGamma) * 0.1, sc.bounds.gamma_max_rad, 1e-12);
 }
 
+TEST(TimedMultipliers, InterpolateHoldBeyondTheEndsAndShiftTheClock) {
+  TimedMultipliers m;
+  TimedMultipliers::add(m.rows, 7, 10.0, 1.0);
+  TimedMultipliers::add(m.rows, 7, 20.0, 3.0);
+  TimedMultipliers::add(m.rows, 7, 5.0, 1.0);  // out of order: sorted below
+  m.sortByTime();
+  EXPECT_DOUBLE_EQ(TimedMultipliers::at(m.rows, 7, 15.0), 2.0);
+  EXPECT_DOUBLE_EQ(TimedMultipliers::at(m.rows, 7, 7.5), 1.0);
+  EXPECT_DOUBLE_EQ(TimedMultipliers::at(m.rows, 7, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(TimedMultipliers::at(m.rows, 7, 99.0), 3.0);
+  EXPECT_DOUBLE_EQ(TimedMultipliers::at(m.rows, 8, 15.0), 0.0);  // a kind it does not have
+  const TimedMultipliers s = m.shifted(10.0);
+  EXPECT_DOUBLE_EQ(TimedMultipliers::at(s.rows, 7, 5.0), 2.0);
+}
+
+// The multipliers read back on the grid they came from are the same vectors; on a grid with twice
+// the steps a path constraint's multipliers keep their sum over the horizon (each row stands for
+// half the time), and defects and terminal rows (costates) keep their values.
+TEST(TimedMultipliers, RoundTripOnTheSameGridAndDensitiesOnAFinerOne) {
+  const Scenario& sc = test::scenarios().get("case2");
+  const AirshipDynamics m = test::modelFor(sc).forOptimization();
+  TranscriptionOptions to;
+  to.nodes = 5;
+  to.steps_per_interval = 4;
+  const MultipleShooting a(m, sc, to);
+  const InitialGuess g = guidanceGuess(m, sc);
+  const double tf = 4000.0;
+  const Eigen::VectorXd z = a.encode(g.controls, tf, &g.flown);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Eigen::VectorXd rows(a.numConstraints()), lo(a.numVariables()), hi(a.numVariables());
+  for (int i = 0; i < rows.size(); ++i) rows(i) = U(rng);
+  for (int i = 0; i < lo.size(); ++i) lo(i) = U(rng), hi(i) = U(rng);
+  const TimedMultipliers tm = a.timedMultipliers(z, rows, lo, hi);
+  ASSERT_FALSE(tm.empty());
+  Eigen::VectorXd r2, lo2, hi2;
+  ASSERT_TRUE(a.readMultipliers(tm, tf, r2, lo2, hi2));
+  EXPECT_LT((r2 - rows).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((lo2 - lo).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((hi2 - hi).cwiseAbs().maxCoeff(), 1e-12);
+
+  // A constant multiplier density: 2 per row on the 4-step grid is 1 per row on the 8-step one.
+  const Eigen::VectorXd two = Eigen::VectorXd::Constant(a.numConstraints(), 2.0);
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(a.numVariables());
+  TranscriptionOptions fine_o = to;
+  fine_o.steps_per_interval = 8;
+  const MultipleShooting fine(m, sc, fine_o);
+  ASSERT_TRUE(fine.readMultipliers(a.timedMultipliers(z, two, none, none), tf, r2, lo2, hi2));
+  const NlpBlock& path = fine.constraintBlocks()[2];
+  ASSERT_EQ(path.name, "path");
+  for (int i = path.offset; i < path.offset + path.size; ++i) EXPECT_NEAR(r2(i), 1.0, 1e-12) << i;
+  for (int i = 0; i < path.offset; ++i) EXPECT_NEAR(r2(i), 2.0, 1e-12) << i;  // defects, terminal
+
+  // Interval envelopes (SLSQP) have no timed multipliers.
+  TranscriptionOptions env = to;
+  env.path_rows = PathRows::kIntervalEnvelope;
+  const MultipleShooting e(m, sc, env);
+  EXPECT_TRUE(e.timedMultipliers(e.encode(g.controls, tf, &g.flown), Eigen::VectorXd::Zero(e.numConstraints()),
+                                 Eigen::VectorXd::Zero(e.numVariables()), Eigen::VectorXd::Zero(e.numVariables()))
+                  .empty());
+}
+
 TEST(PathConstraints, TheCeilingIsAboveSeaLevelAndTheNamesAreTheVerifiers) {
   Scenario sc = test::scenarios().get("case1");
   FlightEnvironment env;
@@ -298,6 +360,56 @@ TEST(Replanning, TheShiftedWarmStartStartsAtTheReportedState) {
   EXPECT_TRUE(w->controls.controls().front().isApprox(Control(0.5, 0.1, 0)));
   EXPECT_TRUE(w->states.states.front().isApprox(from));
   EXPECT_DOUBLE_EQ(w->states.time_s.front(), 0.0);
+  EXPECT_TRUE(w->multipliers.empty());  // the plan had none
+
+  // The plan's multipliers come along on the new clock (t = 0 at the step nearest `from`).
+  TimedMultipliers::add(p.multipliers.rows, 0, 100.0, 1.0);
+  TimedMultipliers::add(p.multipliers.rows, 0, 200.0, 3.0);
+  const std::optional<WarmStart> wm = shiftedWarmStart(p, from);
+  ASSERT_TRUE(wm);
+  EXPECT_DOUBLE_EQ(TimedMultipliers::at(wm->multipliers.rows, 0, 50.0), 2.0);  // the plan at t = 150 s
+}
+
+// With five nodes, a state near t = 110 s starts the warm start at the node at 100 s, on the plan's
+// own node times (four nodes left); without keep_mesh, at the nearest step with the nodes after it.
+TEST(Replanning, TheShiftedWarmStartKeepsThePlansMeshFromItsNearestNode) {
+  PlanResult p;
+  std::vector<double> t;
+  std::vector<Control> u;
+  for (int i = 0; i <= 4; ++i) t.push_back(100.0 * i), u.push_back(Control(0.2 * i, 0.0, 0.0));
+  p.schedule = ControlSchedule(t, u);
+  for (int k = 0; k <= 40; ++k) {
+    p.trajectory.time_s.push_back(10.0 * k);
+    State x = State::Zero();
+    x(kNorth) = 10.0 * k;
+    p.trajectory.states.push_back(x);
+    p.trajectory.controls.push_back(p.schedule.at(10.0 * k));
+  }
+  State from = State::Zero();
+  from(kNorth) = 112.0;
+  const std::optional<WarmStart> w = shiftedWarmStart(p, from);
+  ASSERT_TRUE(w);
+  EXPECT_EQ(w->nodes, 4);
+  EXPECT_EQ(w->controls.times(), (std::vector<double>{0.0, 100.0, 200.0, 300.0}));
+  EXPECT_TRUE(w->controls.controls().front().isApprox(Control(0.2, 0.0, 0.0)));
+  EXPECT_TRUE(w->states.states.front().isApprox(from));
+  EXPECT_DOUBLE_EQ(w->states.time_s[1], 10.0);  // the plan's step at 110 s
+  EXPECT_DOUBLE_EQ(w->states.states[1](kNorth), 110.0);
+
+  const std::optional<WarmStart> re = shiftedWarmStart(p, from, false);
+  ASSERT_TRUE(re);
+  EXPECT_EQ(re->nodes, 0);
+  EXPECT_EQ(re->controls.times(), (std::vector<double>{0.0, 90.0, 190.0, 290.0}));  // from the step at 110 s
+
+  // A heading on another branch (a request's, wrapped to [0, 2 pi)) moves the remainder onto it.
+  for (State& x : p.trajectory.states) x(kHeading) = 7.0;
+  from(kHeading) = 7.0 - 2.0 * kPi + 0.01;
+  const std::optional<WarmStart> wrapped = shiftedWarmStart(p, from);
+  ASSERT_TRUE(wrapped);
+  EXPECT_NEAR(wrapped->states.states[1](kHeading), 7.0 - 2.0 * kPi, 1e-12);
+
+  from(kNorth) = 330.0;  // nearest node 300 s: two nodes left, too few for a mesh of its own
+  EXPECT_EQ(shiftedWarmStart(p, from)->nodes, 0);
 }
 
 // One small plan per backend, end to end: case 1 on a coarse integration grid is verified (Ipopt

@@ -456,7 +456,7 @@ TEST(PlannerNode, StopEndsTheStreamAndDiagnosticsFollowTheState) {
 }
 
 TEST(PlannerNode, ReplansFromAMidFlightStateToTheTarget) {
-  const PlanAscent::Response& plan = case1();
+  const PlanAscent::Response plan = call(request("case1"));  // the node's current plan now
   ASSERT_TRUE(plan.success);
   const auto& t = plan.trajectory;
   const std::size_t k = t.time_from_start.size() / 2;
@@ -474,6 +474,15 @@ TEST(PlannerNode, ReplansFromAMidFlightStateToTheTarget) {
   EXPECT_NEAR(r.path.poses.front().pose.position.z, t.altitude[k], 1e-6);
   // Bellman: the rest of an optimal plan cannot be beaten by much, nor much worse.
   EXPECT_NEAR(r.final_time, plan.final_time - t.time_from_start[k], 0.1 * plan.final_time);
+  // Warm-started from the published plan on its mesh: its nodes from the middle one on.
+  const std::size_t nodes = plan.controls.time_from_start.size();
+  EXPECT_EQ(r.controls.time_from_start.size(), nodes - (nodes - 1) / 2);
+  EXPECT_NEAR(r.controls.time_from_start[1], plan.controls.time_from_start[1], 1.0);
+  // A request that sets `nodes` gets them (the plan re-meshed).
+  req.nodes = static_cast<int>(nodes);
+  const PlanAscent::Response again = call(req);
+  ASSERT_TRUE(again.success) << again.message;
+  EXPECT_EQ(again.controls.time_from_start.size(), nodes);
 }
 
 TEST(PlannerNode, APlanOnlyGoalLeavesThePublishedPlanAndTheStream) {

@@ -249,6 +249,8 @@ PlannerNode::Job PlannerNode::prepare(const PlanAscent::Request& req) const {
     }
   }
   job.plan_only = req.plan_only;
+  job.replan = req.use_initial_state;
+  job.keep_mesh = req.nodes == 0 || req.nodes == -1;
   FlightEnvironment environment;
   {
     std::lock_guard<std::mutex> lock(wind_mutex_);
@@ -294,10 +296,20 @@ PlannerNode::Outcome PlannerNode::solve(const Job& job, const Progress& progress
     }
     return progress(i) && !shutting_down_ && ros::ok();
   };
-  ROS_INFO_STREAM_NAMED("plan", "plan_ascent: solving '" << job.scenario.name << "' (wind " << job.scenario.wind << ", "
-                                                         << po.nodes << " nodes, " << po.min_total_steps << " steps, "
-                                                         << toString(po.backend) << (job.plan_only ? ", plan only" : "")
-                                                         << ")");
+  if (job.replan) {  // a mid-flight replan to the current plan's station starts from that plan
+    std::lock_guard<std::mutex> lock(plan_mutex_);
+    const BoundaryConditions* now = current_plan_ ? &current_plan_->scenario.boundary : nullptr;
+    const BoundaryConditions& asked = job.scenario.boundary;
+    if (now && current_plan_->scenario.name == job.scenario.name && now->target_altitude_m == asked.target_altitude_m &&
+        now->target_north_m == asked.target_north_m && now->target_east_m == asked.target_east_m &&
+        now->target_heading_rad == asked.target_heading_rad && now->target_gamma_rad == asked.target_gamma_rad)
+      po.warm_start = shiftedWarmStart(*current_plan_, asked.initial, job.keep_mesh);
+  }
+  ROS_INFO_STREAM_NAMED("plan", "plan_ascent: solving '"
+                                    << job.scenario.name << "' (wind " << job.scenario.wind << ", "
+                                    << (po.warm_start && po.warm_start->nodes ? po.warm_start->nodes : po.nodes)
+                                    << " nodes, " << toString(po.backend) << (job.plan_only ? ", plan only" : "")
+                                    << (po.warm_start ? ", warm-started from the current plan" : "") << ")");
   Outcome o;
   o.model = job.model;
   o.result = std::make_shared<PlanResult>(planAscent(*job.model, job.scenario, po));

@@ -14,6 +14,7 @@
 #include "ascent_planner/nlp/nlp_solver.h"
 #include "ascent_planner/planner/trajectory_verifier.h"
 #include "ascent_planner/problem/scenario.h"
+#include "ascent_planner/transcription/timed_multipliers.h"
 
 namespace ascent_planner {
 
@@ -22,6 +23,13 @@ namespace ascent_planner {
 struct WarmStart {
   ControlSchedule controls;
   Trajectory states;
+  /// The multipliers on the same clock (a replan: the previous plan's, shiftedWarmStart); empty:
+  /// Ipopt starts its duals from its own defaults.
+  TimedMultipliers multipliers;
+  /// >= 3: plan on the warm start's own node times (`controls`, uniform) instead of
+  /// PlanOptions::nodes, at the options' RK4 steps per control interval: a replan on the previous
+  /// plan's mesh, where its remainder (and its multipliers) is a near-solution; 0: the options' grid.
+  int nodes = 0;
 };
 
 /// The settings of a plan. The first six come from config/planner.yaml (loadPlannerDefaults in
@@ -89,7 +97,10 @@ struct PlanResult {
   Scenario scenario;
   SolverBackend backend = SolverBackend::kIpopt;
   ControlSchedule schedule;  ///< node controls (physical units) at node times
-  Trajectory trajectory;     ///< every RK4 step, re-integrated by the verifier
+  /// The multipliers of the solve that made the plan, over its time (Ipopt plans; empty otherwise):
+  /// a replan's warm start reads them (shiftedWarmStart).
+  TimedMultipliers multipliers;
+  Trajectory trajectory;  ///< every RK4 step, re-integrated by the verifier
   VerificationReport verification;
   double final_time_s = 0.0;
   double energy = 0.0;               ///< int 1/2 |u|^2 dt, s (throttle, radians)
@@ -109,8 +120,12 @@ struct PlanResult {
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& options);
 
 /// The warm start of a replan from `from` (e.g. the state a tracking controller reports): the
-/// remaining part of `previous` from its step nearest to `from` (position and altitude, scaled by
-/// the airspace), with times shifted to start at 0. Empty when the previous plan has no trajectory.
-std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from);
+/// remaining part of `previous` from its step nearest to `from` (position plus ten times the
+/// altitude difference), with times shifted to start at 0, and its multipliers. With `keep_mesh`
+/// and at least three of its nodes left, the remainder starts at the previous plan's node nearest
+/// that step and keeps its node times (WarmStart::nodes): the replan solves the previous problem's
+/// remainder from a new state, a few Newton iterations where re-meshing costs dozens
+/// (docs/BENCHMARKS.md). Empty when the previous plan has no trajectory.
+std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from, bool keep_mesh = true);
 
 }  // namespace ascent_planner

@@ -58,6 +58,10 @@ class PlannerNode {
     PlanOptions options;
     std::shared_ptr<const AirshipDynamics> model;
     bool plan_only = false;
+    /// use_initial_state: warm-started from the current plan when it is one to the same station,
+    /// on its mesh unless the request sets `nodes`.
+    bool replan = false;
+    bool keep_mesh = true;
   };
   /// A finished solve, not yet published.
   struct Outcome {

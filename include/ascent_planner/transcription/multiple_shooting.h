@@ -15,6 +15,7 @@
 #include "ascent_planner/problem/path_constraints.h"
 #include "ascent_planner/problem/scenario.h"
 #include "ascent_planner/transcription/interval_rollout.h"
+#include "ascent_planner/transcription/timed_multipliers.h"
 
 namespace ascent_planner {
 
@@ -98,11 +99,24 @@ class MultipleShooting final : public NlpProblem {
   /// constraint (scaled by the ratio of steps, so that the sum over a segment is kept). Variables
   /// and their bound multipliers are laid out alike and need no mapping.
   Eigen::VectorXd mapMultipliers(const MultipleShooting& from, const Eigen::VectorXd& multipliers) const;
+  /// The multipliers of a solution z of this transcription (of its rows and of the lower and
+  /// upper variable bounds, in SolverResult's convention) as functions of time, for a replan to
+  /// start from; empty unless the path rows are every-step ones.
+  TimedMultipliers timedMultipliers(const Eigen::VectorXd& z, const Eigen::VectorXd& rows, const Eigen::VectorXd& lower,
+                                    const Eigen::VectorXd& upper) const;
+  /// `m` read on this grid at final time `final_time_s` (rows, lower and upper bounds sized for
+  /// this transcription; zeros where `m` has no series). Every-step path rows only, else false.
+  bool readMultipliers(const TimedMultipliers& m, double final_time_s, Eigen::VectorXd& rows, Eigen::VectorXd& lower,
+                       Eigen::VectorXd& upper) const;
   /// A group per row for the feasibility polish: the rows of one path constraint at the steps of
   /// one segment share a group (they are nearly dependent); -1 for every other row.
   std::vector<int> rowGroups() const;
 
  private:
+  /// Calls f(is_row, index, kind, time_s, unit) for every row and variable at final time t_f:
+  /// the layout timedMultipliers and readMultipliers share (kinds and units: timed_multipliers.h).
+  template <typename F>
+  void forEachTimedEntry(double t_f, F f) const;
   int controlCol(int node) const { return 3 * node; }
   int timeCol() const { return 3 * nodes_; }
   int stateCol(int node) const { return 3 * nodes_ + 1 + kStateDim * (node - 1); }  ///< shooting node >= 1

@@ -144,6 +144,9 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
     so.warm_multipliers = out.nlp->mapMultipliers(*earlier->nlp, earlier->solver.constraint_multipliers);
     so.warm_lower_multipliers = earlier->solver.lower_bound_multipliers;
     so.warm_upper_multipliers = earlier->solver.upper_bound_multipliers;
+  } else if (!earlier && out.nlp->readMultipliers(start.multipliers, start.controls.endTime(), so.warm_multipliers,
+                                                  so.warm_lower_multipliers, so.warm_upper_multipliers)) {
+    so.warm_start = true;  // a replan: the previous plan's multipliers, shifted to the new start
   }
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
@@ -468,24 +471,34 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     res.solver_status = SolverStatus::kInvalidProblem;
     return finish(PlanStatus::kInvalidRequest, e.what());
   }
+  // A warm start on its own mesh: its nodes, at the options' steps per control interval.
+  PlanOptions on_mesh;
+  const bool keep_mesh = opt.warm_start && opt.warm_start->nodes >= 3;
+  if (keep_mesh) {
+    on_mesh = opt;
+    const int spi = (opt.min_total_steps + opt.nodes - 2) / (opt.nodes - 1);
+    on_mesh.nodes = opt.warm_start->nodes;
+    on_mesh.min_total_steps = spi * (on_mesh.nodes - 1);
+  }
+  const PlanOptions& o = keep_mesh ? on_mesh : opt;
   try {
     const AirshipDynamics optimizer = model.forOptimization();
-    PlanContext c{model, optimizer, scenario, opt, t0, res};
-    std::unique_ptr<NlpSolver> solver = makeSolver(opt.backend);
+    PlanContext c{model, optimizer, scenario, o, t0, res};
+    std::unique_ptr<NlpSolver> solver = makeSolver(o.backend);
     WarmStart start;
-    if (opt.warm_start) {
-      start = *opt.warm_start;
+    if (o.warm_start) {
+      start = *o.warm_start;
     } else {
       const InitialGuess g = guidanceGuess(optimizer, scenario);
       start = {g.controls, g.flown};
     }
-    const int spi = (opt.min_total_steps + opt.nodes - 2) / (opt.nodes - 1);
+    const int spi = (o.min_total_steps + o.nodes - 2) / (o.nodes - 1);
     // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
     // iteration a fraction of the cost, and multipliers to start the requested grid with), then
     // the requested grid. A warm start (a replan) goes to the requested grid directly.
     std::optional<PhaseResult> coarse;
-    if (opt.backend == SolverBackend::kIpopt && !opt.warm_start) {
-      const int spi_coarse = coarseStepsPerInterval(opt, start.controls.endTime(), spi);
+    if (o.backend == SolverBackend::kIpopt && !o.warm_start) {
+      const int spi_coarse = coarseStepsPerInterval(o, start.controls.endTime(), spi);
       if (spi_coarse < spi) {  // else the guess is so long (it did not arrive) that no grid is coarser
         coarse = solvePhase(c, *solver, "coarse", spi_coarse, start, nullptr,
                             {kMaxStageIterations, kCoarseRestoration, kCoarseSeconds});
@@ -551,6 +564,8 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr);
     const SolverResult& sr = solved.solver;
     res.solver_status = sr.status;
+    res.multipliers = solved.nlp->timedMultipliers(sr.z, sr.constraint_multipliers, sr.lower_bound_multipliers,
+                                                   sr.upper_bound_multipliers);
     if (sr.status == SolverStatus::kCancelled) return finish(PlanStatus::kCancelled, "cancelled (" + sr.detail + ")");
     const double kkt = checkOptimality(*solved.nlp, sr.z, &sr).stationarity;
     // The plan: refined onto the finer grid when asked and when the polish reaches the
@@ -562,9 +577,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
                         ((sr.status == SolverStatus::kIterationLimit || sr.status == SolverStatus::kNumericalFailure) &&
                          sr.max_violation <= kNearFeasibleViolation);
     bool recorded = false;
-    if (usable && opt.refine_steps_factor > 1) {
+    if (usable && o.refine_steps_factor > 1) {
       // A plan whose 4x-finer replay misses is refined once more on twice the steps.
-      for (int factor : {opt.refine_steps_factor, 2 * opt.refine_steps_factor}) {
+      for (int factor : {o.refine_steps_factor, 2 * o.refine_steps_factor}) {
         if (auto fine = refinePhase(c, solved, factor)) {
           recordPlan(c, *fine->first.nlp, fine->first.z, kkt, std::move(fine->second));
           recorded = true;
@@ -622,7 +637,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
   return c;
 }
 
-std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from) {
+std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from, bool keep_mesh) {
   const Trajectory& tr = previous.trajectory;
   if (tr.size() < 2 || previous.schedule.times().size() < 2) return std::nullopt;
   // The step nearest to `from`, by horizontal distance plus ten times the altitude difference.
@@ -635,7 +650,16 @@ std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const Stat
     if (d < best_d) best_d = d, best = k;
   }
   best = std::min(best, tr.size() - 2);
-  const double ts = tr.time_s[best];
+  double ts = tr.time_s[best];
+  const std::vector<double>& nodes = previous.schedule.times();
+  const auto nearest = std::min_element(nodes.begin(), nodes.end() - 1,
+                                        [ts](double a, double b) { return std::abs(a - ts) < std::abs(b - ts); });
+  const int left = static_cast<int>(nodes.end() - nearest);  // nodes from the nearest one to the end
+  if (keep_mesh && left >= 3) {
+    ts = *nearest;
+    while (best > 0 && tr.time_s[best] > ts + 1e-9) --best;
+    while (best + 2 < tr.size() && tr.time_s[best] < ts - 1e-9) ++best;
+  }
   std::vector<double> t{0.0};
   std::vector<Control> u{previous.schedule.at(ts)};
   for (std::size_t k = 0; k < previous.schedule.times().size(); ++k)
@@ -644,10 +668,15 @@ std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const Stat
       u.push_back(previous.schedule.controls()[k]);
     }
   if (t.size() < 2) return std::nullopt;
-  WarmStart w{ControlSchedule(t, u), {}};
+  WarmStart w{ControlSchedule(t, u), {}, previous.multipliers.shifted(ts), keep_mesh && left >= 3 ? left : 0};
+  // The plan's heading is continuous (a helix turns it past 2 pi); the request's may be on another
+  // branch (validateScenario wraps it to [0, 2 pi)): the remainder moves onto the branch of `from`.
+  const double branch = 2.0 * kPi * std::round((from(kHeading) - tr.states[best](kHeading)) / (2.0 * kPi));
   for (std::size_t k = best; k < tr.size(); ++k) {
     w.states.time_s.push_back(tr.time_s[k] - ts);
-    w.states.states.push_back(k == best ? from : tr.states[k]);
+    State x = tr.states[k];
+    x(kHeading) += branch;
+    w.states.states.push_back(k == best ? from : x);
     w.states.controls.push_back(tr.controls[k]);
   }
   return w;

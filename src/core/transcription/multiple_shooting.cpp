@@ -563,6 +563,68 @@ Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, c
   return out;
 }
 
+namespace {
+/// The kinds of TimedMultipliers' series: a base per block plus the component, the terminal
+/// condition or the path constraint's index.
+constexpr int kKindDefect = 0, kKindTerminal = 100, kKindPath = 200, kKindControl = 300, kKindFinalTime = 400,
+              kKindState = 500;
+}  // namespace
+
+template <typename F>
+void MultipleShooting::forEachTimedEntry(double t_f, F f) const {
+  const int S = seg_steps_, nc = static_cast<int>(row_constraints_.size());
+  const double h = t_f / totalSteps(), interval = t_f / intervals();
+  for (int s = 0; s < segments_; ++s)
+    for (int a = 0; a < kStateDim; ++a) f(true, kStateDim * s + a, kKindDefect + a, (s + 1) * S * h, 1.0);
+  for (int k = 0; k < 5; ++k) f(true, row_terminal_ + k, kKindTerminal + k, t_f, 1.0);
+  for (int s = 0; s < segments_; ++s)
+    for (int j = 1; j < S; ++j)
+      for (int q = 0; q < nc; ++q)
+        f(true, row_path_ + (s * (S - 1) + (j - 1)) * nc + q, kKindPath + row_constraints_[q], (s * S + j) * h, h);
+  for (int k = 1; k <= segments_; ++k)
+    for (std::size_t q = 0; q < node_constraints_.size(); ++q)
+      f(true, row_node_path_ + (k - 1) * static_cast<int>(node_constraints_.size()) + static_cast<int>(q),
+        kKindPath + node_constraints_[q], k * S * h, h);
+  for (int i = 0; i < nodes_; ++i)
+    for (int a = 0; a < kControlDim; ++a) f(false, controlCol(i) + a, kKindControl + a, i * interval, interval);
+  f(false, timeCol(), kKindFinalTime, t_f, 1.0);
+  for (int k = 1; k <= segments_; ++k)
+    for (int a = 0; a < kStateDim; ++a) f(false, stateCol(k) + a, kKindState + a, k * S * h, h);
+}
+
+TimedMultipliers MultipleShooting::timedMultipliers(const Eigen::VectorXd& z, const Eigen::VectorXd& rows,
+                                                    const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) const {
+  TimedMultipliers m;
+  if (opt_.path_rows != PathRows::kEveryStep || rows.size() != m_ || lower.size() != n_ || upper.size() != n_) return m;
+  forEachTimedEntry(finalTime(z), [&](bool is_row, int i, int kind, double t, double unit) {
+    if (is_row) {
+      TimedMultipliers::add(m.rows, kind, t, rows(i) / unit);
+    } else {
+      TimedMultipliers::add(m.lower, kind, t, lower(i) / unit);
+      TimedMultipliers::add(m.upper, kind, t, upper(i) / unit);
+    }
+  });
+  m.sortByTime();  // a path constraint's node rows come after its intermediate ones
+  return m;
+}
+
+bool MultipleShooting::readMultipliers(const TimedMultipliers& m, double final_time_s, Eigen::VectorXd& rows,
+                                       Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  if (opt_.path_rows != PathRows::kEveryStep || m.empty()) return false;
+  rows.setZero(m_);
+  lower.setZero(n_);
+  upper.setZero(n_);
+  forEachTimedEntry(final_time_s, [&](bool is_row, int i, int kind, double t, double unit) {
+    if (is_row) {
+      rows(i) = unit * TimedMultipliers::at(m.rows, kind, t);
+    } else {
+      lower(i) = unit * TimedMultipliers::at(m.lower, kind, t);
+      upper(i) = unit * TimedMultipliers::at(m.upper, kind, t);
+    }
+  });
+  return true;
+}
+
 std::vector<int> MultipleShooting::rowGroups() const {
   std::vector<int> g(m_, -1);
   if (opt_.path_rows != PathRows::kEveryStep) return g;
