@@ -114,6 +114,15 @@ class PlanningCommands(unittest.TestCase):
                 self.assertNotEqual(r.returncode, 0, (cmd, args))
                 self.assertIn(args[0], r.stdout + r.stderr, (cmd, args))
 
+    def test_bench_replans_each_verified_plan_from_six_mid_flight_states(self):
+        r = run("bench", "--solver", "ipopt", "--replans", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        lines = r.stdout.splitlines()
+        for case in ("case1", "case2", "case3", "case4"):  # its cold row and six replans
+            self.assertEqual(sum(l.startswith(f"| {case} | ipopt | ") for l in lines), 7, r.stdout)
+        self.assertIn("| case1 | ipopt | 50 %, 500 m N, 50 m down | yes |", r.stdout)
+        self.assertRegex(r.stdout, r"ipopt replans: [0-9]+ of 24 verified; wall median [0-9.]+ s")
+
     def test_sweep_prints_its_summary_and_writes_one_row_per_request(self):
         with tempfile.TemporaryDirectory() as d:
             csv = os.path.join(d, "sweep.csv")

@@ -220,3 +220,18 @@ TEST(Planner, CancellingFromTheProgressCallbackStopsThePlan) {
   ASSERT_EQ(r.stages.size(), 1u);
   EXPECT_NE(r.message.find("CANCELLED"), std::string::npos) << r.message;
 }
+
+// The time limit ends a plan in time wherever it falls, here in the solve stage (case 4's coarse
+// stage takes about half its 3 s): TIMEOUT, with the last point reported, not polished past it.
+TEST(Planner, TheTimeLimitEndsThePlanInTheSolveStage) {
+  const Scenario& sc = test::scenarios().get("case4");
+  const PlanResult full = planFor("case4");
+  ASSERT_GE(full.stages.size(), 2u);
+  PlanOptions po = test::planOptions();
+  po.max_time_s = full.stages[0].solve_time_s + 0.3 * full.stages[1].solve_time_s;
+  const PlanResult r = planAscent(test::modelFor(sc), sc, po);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, PlanStatus::kTimeout) << r.message;
+  EXPECT_LE(r.solve_time_s, po.max_time_s + 0.5) << r.message;
+  EXPECT_FALSE(r.trajectory.empty());  // the last point, for the report
+}

@@ -133,7 +133,8 @@ TEST(TrackingControllerNode, ReplansAsynchronouslyAndHoldsTheClockOnlyAtTheSwitc
   EXPECT_TRUE(r.use_initial_state);
   EXPECT_EQ(r.scenario, "case2");
   EXPECT_EQ(r.nodes, -1);
-  EXPECT_EQ(r.wind, "");  // nothing measured yet: the scenario's wind
+  EXPECT_DOUBLE_EQ(r.max_solve_time, 60.0);  // the replan lead time: a later plan is of no use
+  EXPECT_EQ(r.wind, "");                     // nothing measured yet: the scenario's wind
   EXPECT_DOUBLE_EQ(r.initial_speed, x0(kSpeed));
   EXPECT_DOUBLE_EQ(r.initial_heading, x0(kHeading));
   ros::WallDuration(0.3).sleep();

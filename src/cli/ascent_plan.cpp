@@ -291,7 +291,47 @@ int runWind(const CommonOptions& o, double step_m, std::optional<double> site) {
   return 0;
 }
 
-int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
+/// bench --replans: mid-flight replans of each verified plan from its state a quarter, half and
+/// three quarters along it, on the plan and displaced (500 m north, 50 m lower: a tracking error
+/// under the controller's replan thresholds), each warm-started from the plan (shiftedWarmStart).
+void printReplans(const PlannerConfig& config, const SolveOptions& s,
+                  const std::vector<std::pair<std::string, PlanResult>>& plans, SolverBackend backend) {
+  std::printf(
+      "\n| case | solver | from | verified | nodes | iterations | t_f (h) | remaining of the plan (h) | wall (s) |\n"
+      "|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> times;
+  int verified = 0;
+  for (const auto& [name, plan] : plans) {
+    const AirshipDynamics model(config.model, makeEnvironment(config, plan.scenario));
+    for (double f : {0.25, 0.5, 0.75})
+      for (bool displaced : {false, true}) {
+        const std::size_t k = static_cast<std::size_t>(f * (plan.trajectory.size() - 1));
+        State from = plan.trajectory.states[k];
+        if (displaced) from(kNorth) += 500.0, from(kAltitude) -= 50.0;
+        Scenario sc = plan.scenario;
+        sc.boundary.initial = from;
+        SolveOptions quiet = s;
+        quiet.quiet = true;
+        PlanOptions po = planOptions(quiet, backend);
+        po.warm_start = shiftedWarmStart(plan, from);
+        const PlanResult r = planAscent(model, sc, po);
+        times.push_back(r.solve_time_s);
+        verified += r.success;
+        char where[64];
+        std::snprintf(where, sizeof where, "%d %%%s", static_cast<int>(100 * f),
+                      displaced ? ", 500 m N, 50 m down" : "");
+        std::printf("| %s | %s | %s | %s | %d | %d | %.3f | %.3f | %.3f |\n", name.c_str(), toString(backend), where,
+                    r.success ? "yes" : toString(r.status), r.nodes, r.iterations, r.final_time_s / 3600.0,
+                    (plan.final_time_s - plan.trajectory.time_s[k]) / 3600.0, r.solve_time_s);
+      }
+  }
+  std::sort(times.begin(), times.end());
+  if (!times.empty())
+    std::printf("\n%s replans: %d of %zu verified; wall median %.3f s, max %.3f s\n", toString(backend), verified,
+                times.size(), times[times.size() / 2], times.back());
+}
+
+int runBench(const CommonOptions& o, const SolveOptions& s, int repeat, bool replans) {
   const PlannerConfig config = loadConfig(configPath(o));
   const ScenarioSet set = loadScenarios(scenariosPath(s), config);
   std::vector<SolverBackend> backends;
@@ -345,6 +385,13 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat) {
       "\npeak memory (max RSS of the whole run): %.1f MB; %d nodes, >= %d RK4 steps, refine %d, %s Hessian (ipopt), %d "
       "run(s) per case\n",
       ru.ru_maxrss / 1024.0, s.nodes, s.steps, s.refine, s.hessian.c_str(), repeat);
+  if (replans)
+    for (SolverBackend b : backends) {
+      std::vector<std::pair<std::string, PlanResult>> plans;
+      for (const Row& row : rows)
+        if (row.backend == b && row.r.success) plans.emplace_back(row.name, row.r);
+      printReplans(config, s, plans, b);
+    }
   return 0;
 }
 
@@ -419,6 +466,10 @@ int main(int argc, char** argv) {
   bench_s.solver = "all";
   addSolveOptions(bench, bench_s, {"ipopt", "slsqp", "all"});
   bench->add_option("--repeat", bench_repeat, "runs per case (default 1)")->check(CLI::PositiveNumber);
+  bool bench_replans = false;
+  bench->add_flag("--replans", bench_replans,
+                  "also replan each verified plan mid-flight (a quarter, half and three quarters along it, on it and "
+                  "500 m / 50 m off), warm-started from it; a second table");
 
   CommonOptions sweep_o;
   SolveOptions sweep_s;
@@ -450,7 +501,7 @@ int main(int argc, char** argv) {
     if (env->parsed()) return runEnvironment(env_o, env_h, env_step, env_site);
     if (sim->parsed()) return runSimulate(sim_o, sim_controls, sim_csv, sim_dt);
     if (solve->parsed()) return runSolve(solve_o, solve_s);
-    if (bench->parsed()) return runBench(bench_o, bench_s, bench_repeat);
+    if (bench->parsed()) return runBench(bench_o, bench_s, bench_repeat, bench_replans);
     if (sweep->parsed()) {
       const PlannerConfig config = loadConfig(configPath(sweep_o));
       const ScenarioSet set = loadScenarios(scenariosPath(sweep_s), config);

@@ -43,7 +43,8 @@ bool PlannerClient::request(const ReplanRequest& r, const std::string& wind_file
   if (worker_.joinable()) worker_.join();
   PlanAscent srv;
   srv.request.scenario = settings_.scenario;
-  srv.request.nodes = -1;  // the planner node's defaults for nodes, steps and the time limit
+  srv.request.nodes = -1;  // the planner node's defaults for nodes (a replan: its plan's mesh) and steps
+  srv.request.max_solve_time = settings_.max_solve_time_s;
   // PlanAscent's wind: a file the planner reads, its ~wind_profile ('current') or the scenario's ("").
   srv.request.wind = !wind_file.empty() ? "file:" + wind_file : profile_published_ ? "current" : "";
   srv.request.hold_wind = hold_wind;

@@ -11,6 +11,7 @@
 #include "ascent_planner/TrackingStatus.h"
 #include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/io/scenario_loader.h"
+#include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/ros/flight_conversions.h"
 #include "ascent_planner/ros/package_config.h"
 
@@ -64,6 +65,7 @@ TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHand
   PlannerClient::Settings ps;
   ps.service = pnh_.param<std::string>("planner_service", "/plan_ascent");
   ps.scenario = scenario_.name;
+  ps.max_solve_time_s = options_.replan_lead_time_s;
   ps.wind_topic = pnh_.param<std::string>("planner_wind_topic", ps.wind_topic);
   planner_ = std::make_unique<PlannerClient>(nh_, ps);
 

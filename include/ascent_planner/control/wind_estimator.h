@@ -38,8 +38,4 @@ class WindEstimator {
   std::map<long, Bin> bins_;
 };
 
-/// Writes a profile as the CSV that parseCsvProfile (wind_profile_loader.h) reads:
-/// altitude_m,wind_east_mps,wind_north_mps. @throws InputError if the file cannot be written.
-void writeWindProfileCsv(const std::string& path, const WindProfileData& profile);
-
 }  // namespace ascent_planner

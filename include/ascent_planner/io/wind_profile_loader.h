@@ -44,6 +44,11 @@ LoadedWindProfile parseSounding(const std::string& text, const std::string& sour
 /// and counted. @throws InputError naming the line, as above.
 LoadedWindProfile parseCsvProfile(const std::string& text, const std::string& source);
 
+/// Writes a profile as the CSV that parseCsvProfile reads (altitude_m,wind_east_mps,wind_north_mps):
+/// e.g. the wind a tracking controller measured, for the planner. @throws InputError if the file
+/// cannot be written.
+void writeWindProfileCsv(const std::string& path, const WindProfileData& profile);
+
 /// Reads a file and picks the format from its content (a PRES/HGHT header means a sounding).
 /// @throws InputError for a file that cannot be read or parsed.
 LoadedWindProfile loadWindProfile(const std::string& path);

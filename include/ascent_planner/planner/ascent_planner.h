@@ -33,7 +33,9 @@ struct WarmStart {
 };
 
 /// The settings of a plan. The first six come from config/planner.yaml (loadPlannerDefaults in
-/// io/planner_defaults.h), their one source; the zeros here are rejected by validate().
+/// io/planner_defaults.h, every key required), their one source for the command line, the node
+/// and the launch file. Here the numbers are zeros that validate() rejects, so options that never
+/// read the file fail loudly; backend and exact_hessian have no invalid value to start from.
 struct PlanOptions {
   SolverBackend backend = SolverBackend::kIpopt;  ///< `solver`
   int nodes = 0;                                  ///< `nodes`: control nodes (nodes - 1 shooting intervals)
@@ -124,8 +126,8 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
 /// altitude difference), with times shifted to start at 0, and its multipliers. With `keep_mesh`
 /// and at least three of its nodes left, the remainder starts at the previous plan's node nearest
 /// that step and keeps its node times (WarmStart::nodes): the replan solves the previous problem's
-/// remainder from a new state, a few Newton iterations where re-meshing costs dozens
-/// (docs/BENCHMARKS.md). Empty when the previous plan has no trajectory.
+/// remainder from a new state (docs/BENCHMARKS.md, "Replanning"). Empty when the previous plan has
+/// no trajectory.
 std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from, bool keep_mesh = true);
 
 }  // namespace ascent_planner

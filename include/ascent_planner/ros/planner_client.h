@@ -28,6 +28,9 @@ class PlannerClient {
     std::string wind_topic = "/ascent_planner/wind_profile";  ///< the planner's WindProfile input
     std::string scenario;                                     ///< scenario of every request
     double wait_for_service_s = 30.0;                         ///< wall time for the service to appear
+    /// Every request's max_solve_time, s (0: the planner's default): the controller's replan lead
+    /// time, since a plan that arrives after its start is of no use.
+    double max_solve_time_s = 0.0;
   };
   /// The answer to one request.
   struct Answer {

@@ -1,7 +1,7 @@
 /// @file timed_multipliers.h
 /// @brief The Lagrange multipliers of a solved transcription as functions of time, independent of
-///        its grid: what a replan starts Ipopt's dual variables from (a primal warm start alone
-///        costs Ipopt 40-130 iterations on a plan it is already near; docs/BENCHMARKS.md).
+///        its grid: what a replan starts Ipopt's dual variables from (docs/BENCHMARKS.md,
+///        "Replanning").
 #pragma once
 
 #include <map>

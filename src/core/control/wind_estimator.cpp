@@ -2,11 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iomanip>
 #include <stdexcept>
-
-#include "ascent_planner/io/input_error.h"
 
 namespace ascent_planner {
 
@@ -58,15 +54,6 @@ WindProfileData WindEstimator::profile(double h0, double h1, const std::string& 
     p.north_mps.push_back(north);
   }
   return p;
-}
-
-void writeWindProfileCsv(const std::string& path, const WindProfileData& p) {
-  std::ofstream f(path);
-  if (!f) throw InputError(path + ": cannot open for writing");
-  f << "altitude_m,wind_east_mps,wind_north_mps\n" << std::setprecision(10);
-  for (std::size_t i = 0; i < p.altitude_m.size(); ++i)
-    f << p.altitude_m[i] << ',' << p.east_mps[i] << ',' << p.north_mps[i] << '\n';
-  if (!f) throw InputError(path + ": write failed");
 }
 
 }  // namespace ascent_planner

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "ascent_planner/common/types.h"
@@ -248,6 +249,15 @@ LoadedWindProfile loadWindProfile(const std::string& path) {
   const std::string text = ss.str();
   const bool sounding = text.find("PRES") != std::string::npos && text.find("HGHT") != std::string::npos;
   return sounding ? parseSounding(text, path) : parseCsvProfile(text, path);
+}
+
+void writeWindProfileCsv(const std::string& path, const WindProfileData& p) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path + ": cannot open for writing");
+  f << "altitude_m,wind_east_mps,wind_north_mps\n" << std::setprecision(10);
+  for (std::size_t i = 0; i < p.altitude_m.size(); ++i)
+    f << p.altitude_m[i] << ',' << p.east_mps[i] << ',' << p.north_mps[i] << '\n';
+  if (!f) throw InputError(path + ": write failed");
 }
 
 }  // namespace ascent_planner

@@ -587,9 +587,13 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         }
       }
     }
-    if (!recorded) {  // the solve's own grid, on the model itself
+    if (!recorded && usable) {  // the solve's own grid, on the model itself
       Polished same = polishOnGrid(c, solved, spi);
       recordPlan(c, *same.nlp, same.z, kkt);
+    } else if (!recorded) {
+      // No plan: the solve's last point as it is, for the report (a polish far from feasible
+      // would outlast the time limit).
+      recordPlan(c, *solved.nlp, sr.z, kkt);
     }
     std::ostringstream msg;
     msg << toString(sr.status) << " (" << sr.detail << "); " << res.verification.summary() << "; first-order residual "
