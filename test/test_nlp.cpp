@@ -341,16 +341,25 @@ TEST(GuidanceGuess, FliesToTheStationAtTheArrivalHeading) {
   }
 }
 
-TEST(Replanning, TheShiftedWarmStartStartsAtTheReportedState) {
+namespace {
+/// A plan under `schedule` that flies north at 2 m/s, a step every dt s up to the schedule's end.
+PlanResult northboundPlan(const ControlSchedule& schedule, double dt) {
   PlanResult p;
-  p.schedule = ControlSchedule({0.0, 100.0, 200.0}, {Control(1, 0, 0), Control(0.5, 0.1, 0), Control(0, 0, 0)});
-  for (int k = 0; k <= 4; ++k) {
-    p.trajectory.time_s.push_back(50.0 * k);
+  p.schedule = schedule;
+  for (double t = 0.0; t <= schedule.endTime() + 1e-9; t += dt) {
+    p.trajectory.time_s.push_back(t);
     State x = State::Zero();
-    x(kNorth) = 100.0 * k;
+    x(kNorth) = 2.0 * t;
     p.trajectory.states.push_back(x);
-    p.trajectory.controls.push_back(p.schedule.at(50.0 * k));
+    p.trajectory.controls.push_back(schedule.at(t));
   }
+  return p;
+}
+}  // namespace
+
+TEST(Replanning, TheShiftedWarmStartStartsAtTheReportedState) {
+  PlanResult p = northboundPlan(
+      ControlSchedule({0.0, 100.0, 200.0}, {Control(1, 0, 0), Control(0.5, 0.1, 0), Control(0, 0, 0)}), 50.0);
   State from = State::Zero();
   from(kNorth) = 205.0;
   const std::optional<WarmStart> w = shiftedWarmStart(p, from);
@@ -373,20 +382,12 @@ TEST(Replanning, TheShiftedWarmStartStartsAtTheReportedState) {
 // With five nodes, a state near t = 110 s starts the warm start at the node at 100 s, on the plan's
 // own node times (four nodes left); without keep_mesh, at the nearest step with the nodes after it.
 TEST(Replanning, TheShiftedWarmStartKeepsThePlansMeshFromItsNearestNode) {
-  PlanResult p;
   std::vector<double> t;
   std::vector<Control> u;
   for (int i = 0; i <= 4; ++i) t.push_back(100.0 * i), u.push_back(Control(0.2 * i, 0.0, 0.0));
-  p.schedule = ControlSchedule(t, u);
-  for (int k = 0; k <= 40; ++k) {
-    p.trajectory.time_s.push_back(10.0 * k);
-    State x = State::Zero();
-    x(kNorth) = 10.0 * k;
-    p.trajectory.states.push_back(x);
-    p.trajectory.controls.push_back(p.schedule.at(10.0 * k));
-  }
+  PlanResult p = northboundPlan(ControlSchedule(t, u), 10.0);
   State from = State::Zero();
-  from(kNorth) = 112.0;
+  from(kNorth) = 224.0;
   const std::optional<WarmStart> w = shiftedWarmStart(p, from);
   ASSERT_TRUE(w);
   EXPECT_EQ(w->nodes, 4);
@@ -394,7 +395,7 @@ TEST(Replanning, TheShiftedWarmStartKeepsThePlansMeshFromItsNearestNode) {
   EXPECT_TRUE(w->controls.controls().front().isApprox(Control(0.2, 0.0, 0.0)));
   EXPECT_TRUE(w->states.states.front().isApprox(from));
   EXPECT_DOUBLE_EQ(w->states.time_s[1], 10.0);  // the plan's step at 110 s
-  EXPECT_DOUBLE_EQ(w->states.states[1](kNorth), 110.0);
+  EXPECT_DOUBLE_EQ(w->states.states[1](kNorth), 220.0);
 
   const std::optional<WarmStart> re = shiftedWarmStart(p, from, false);
   ASSERT_TRUE(re);
@@ -408,7 +409,7 @@ TEST(Replanning, TheShiftedWarmStartKeepsThePlansMeshFromItsNearestNode) {
   ASSERT_TRUE(wrapped);
   EXPECT_NEAR(wrapped->states.states[1](kHeading), 7.0 - 2.0 * kPi, 1e-12);
 
-  from(kNorth) = 330.0;  // nearest node 300 s: two nodes left, too few for a mesh of its own
+  from(kNorth) = 660.0;  // nearest node 300 s: two nodes left, too few for a mesh of its own
   EXPECT_EQ(shiftedWarmStart(p, from)->nodes, 0);
 }
 

@@ -13,8 +13,7 @@ namespace flight_conversions {
 AirshipState toAirshipState(const AirshipDynamics& truth, const State& x, const Control& applied,
                             const ros::Time& stamp, const std::string& frame_id, bool flight_ended) {
   AirshipState m;
-  m.header.stamp = stamp;
-  m.header.frame_id = frame_id;
+  m.header = ros_conversions::header(stamp, frame_id);
   m.speed = x(kSpeed);
   m.gamma = x(kGamma);
   m.heading = x(kHeading);
@@ -41,8 +40,7 @@ State toState(const AirshipState& m) {
 nav_msgs::Odometry toOdometry(const AirshipDynamics& truth, const State& x, const ros::Time& stamp,
                               const std::string& frame_id, const std::string& child_frame_id) {
   nav_msgs::Odometry o;
-  o.header.stamp = stamp;
-  o.header.frame_id = frame_id;
+  o.header = ros_conversions::header(stamp, frame_id);
   o.child_frame_id = child_frame_id;
   o.pose.pose.position = ros_conversions::toEnuPoint(x);
   o.pose.pose.orientation = ros_conversions::toEnuOrientation(x);
@@ -91,8 +89,7 @@ Trajectory toTrajectory(const PlanTrajectory& m) {
 FeedbackGains toFeedbackGains(const TrackingLqr& lqr, const LqrWeights& w, const ros::Time& plan_start,
                               const std::string& frame_id, const std::string& scenario) {
   FeedbackGains m;
-  m.header.stamp = plan_start;
-  m.header.frame_id = frame_id;
+  m.header = ros_conversions::header(plan_start, frame_id);
   m.scenario = scenario;
   m.time_from_start.assign(lqr.times().begin(), lqr.times().end() - 1);
   m.gains.reserve(lqr.gains().size() * kControlDim * kStateDim);

@@ -33,15 +33,20 @@ geometry_msgs::Quaternion toEnuOrientation(const State& x) {
   return q;
 }
 
+std_msgs::Header header(const ros::Time& stamp, const std::string& frame_id) {
+  std_msgs::Header h;
+  h.stamp = stamp;
+  h.frame_id = frame_id;
+  return h;
+}
+
 nav_msgs::Path toPath(const Trajectory& traj, const std::string& frame_id, const ros::Time& start) {
   nav_msgs::Path path;
-  path.header.frame_id = frame_id;
-  path.header.stamp = start;
+  path.header = header(start, frame_id);
   path.poses.reserve(traj.size());
   for (std::size_t k = 0; k < traj.size(); ++k) {
     geometry_msgs::PoseStamped p;
-    p.header.frame_id = frame_id;
-    p.header.stamp = start + ros::Duration(traj.time_s[k]);
+    p.header = header(start + ros::Duration(traj.time_s[k]), frame_id);
     p.pose.position = toEnuPoint(traj.states[k]);
     p.pose.orientation = toEnuOrientation(traj.states[k]);
     path.poses.push_back(p);
@@ -81,8 +86,7 @@ PlanTrajectory toTrajectory(const AirshipDynamics& model, const PlanResult& plan
 PlanTrajectory toTrajectory(const AirshipDynamics& model, const Trajectory& tr, const std::string& scenario,
                             const std::string& frame_id, const ros::Time& start) {
   PlanTrajectory m;
-  m.header.frame_id = frame_id;
-  m.header.stamp = start;
+  m.header = header(start, frame_id);
   m.scenario = scenario;
   for (std::size_t k = 0; k < tr.size(); ++k) {
     const State& x = tr.states[k];
@@ -147,8 +151,7 @@ trajectory_msgs::MultiDOFJointTrajectoryPoint toMultiDofPoint(const AirshipDynam
 trajectory_msgs::MultiDOFJointTrajectory toMultiDofTrajectory(const AirshipDynamics& model, const PlanResult& plan,
                                                               const std::string& frame_id, const ros::Time& start) {
   trajectory_msgs::MultiDOFJointTrajectory m;
-  m.header.frame_id = frame_id;
-  m.header.stamp = start;
+  m.header = header(start, frame_id);
   m.joint_names.push_back(kReferenceFrame);
   const Trajectory& tr = plan.trajectory;
   m.points.reserve(tr.size());
@@ -161,8 +164,7 @@ visualization_msgs::MarkerArray toMarkers(const PlanResult& plan, const std::str
   visualization_msgs::MarkerArray arr;
   const ConstraintBounds& b = plan.scenario.bounds;
   visualization_msgs::Marker box;
-  box.header.frame_id = frame_id;
-  box.header.stamp = stamp;
+  box.header = header(stamp, frame_id);
   box.ns = "airspace";
   box.id = 0;
   box.type = visualization_msgs::Marker::LINE_LIST;
@@ -237,8 +239,7 @@ void sampleAt(const PlanResult& plan, double t, State& x, Control& u) {
 ReferenceState toReference(const AirshipDynamics& model, const PlanResult& plan, double t, const std::string& frame_id,
                            const ros::Time& stamp) {
   ReferenceState r;
-  r.header.frame_id = frame_id;
-  r.header.stamp = stamp;
+  r.header = header(stamp, frame_id);
   const Trajectory& tr = plan.trajectory;
   if (tr.empty()) return r;
   t = std::max(0.0, std::min(t, tr.time_s.back()));
@@ -267,8 +268,7 @@ trajectory_msgs::MultiDOFJointTrajectory toReferenceSetpoint(const AirshipDynami
                                                              double t, const std::string& frame_id,
                                                              const ros::Time& stamp) {
   trajectory_msgs::MultiDOFJointTrajectory m;
-  m.header.frame_id = frame_id;
-  m.header.stamp = stamp;
+  m.header = header(stamp, frame_id);
   m.joint_names.push_back(kReferenceFrame);
   if (plan.trajectory.empty()) return m;
   State x;
@@ -376,8 +376,7 @@ PlanAscent::Response notPlanned(std::uint8_t status, const std::string& message,
   res.status = status;
   res.status_text = statusName(status);
   res.message = message;
-  res.path.header.frame_id = res.trajectory.header.frame_id = frame_id;
-  res.path.header.stamp = res.trajectory.header.stamp = stamp;
+  res.path.header = res.trajectory.header = header(stamp, frame_id);
   return res;
 }
 

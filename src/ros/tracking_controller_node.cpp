@@ -14,6 +14,7 @@
 #include "ascent_planner/io/wind_profile_loader.h"
 #include "ascent_planner/ros/flight_conversions.h"
 #include "ascent_planner/ros/package_config.h"
+#include "ascent_planner/ros/ros_conversions.h"
 
 namespace ascent_planner {
 
@@ -224,8 +225,7 @@ void TrackingControllerNode::serve() {
 
 void TrackingControllerNode::publishStatus(const ros::Time& stamp, const TrackingOutput* out) {
   TrackingStatus s;
-  s.header.stamp = stamp;
-  s.header.frame_id = frame_id_;
+  s.header = ros_conversions::header(stamp, frame_id_);
   s.controller = name(options_.mode);
   if (const TrackingLqr* lqr = controller_->currentLqr()) s.plan_duration = lqr->duration();
   if (!out && last_output_) out = &*last_output_;  // held for a replan: the last command's figures

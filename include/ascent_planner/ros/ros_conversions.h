@@ -8,6 +8,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Path.h>
 #include <ros/time.h>
+#include <std_msgs/Header.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -30,6 +31,9 @@ constexpr const char* kReferenceFrame = "ascent_reference";
 geometry_msgs::Point toEnuPoint(const State& x);
 /// Orientation: yaw_ENU = pi/2 - psi, pitch = gamma (nose up positive), roll = 0.
 geometry_msgs::Quaternion toEnuOrientation(const State& x);
+
+/// A message header: stamp and frame.
+std_msgs::Header header(const ros::Time& stamp, const std::string& frame_id);
 
 /// One pose per RK4 step; header.stamp = plan start + time from start. Header set even if empty.
 nav_msgs::Path toPath(const Trajectory& traj, const std::string& frame_id, const ros::Time& start);
