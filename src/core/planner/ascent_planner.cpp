@@ -564,8 +564,6 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr);
     const SolverResult& sr = solved.solver;
     res.solver_status = sr.status;
-    res.multipliers = solved.nlp->timedMultipliers(sr.z, sr.constraint_multipliers, sr.lower_bound_multipliers,
-                                                   sr.upper_bound_multipliers);
     if (sr.status == SolverStatus::kCancelled) return finish(PlanStatus::kCancelled, "cancelled (" + sr.detail + ")");
     const double kkt = checkOptimality(*solved.nlp, sr.z, &sr).stationarity;
     // The plan: refined onto the finer grid when asked and when the polish reaches the
@@ -576,6 +574,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     const bool usable = sr.converged() ||
                         ((sr.status == SolverStatus::kIterationLimit || sr.status == SolverStatus::kNumericalFailure) &&
                          sr.max_violation <= kNearFeasibleViolation);
+    if (usable)  // for a replan from this plan (shiftedWarmStart)
+      res.multipliers = solved.nlp->timedMultipliers(sr.z, sr.constraint_multipliers, sr.lower_bound_multipliers,
+                                                     sr.upper_bound_multipliers);
     bool recorded = false;
     if (usable && o.refine_steps_factor > 1) {
       // A plan whose 4x-finer replay misses is refined once more on twice the steps.
