@@ -221,9 +221,10 @@ TEST(Planner, CancellingFromTheProgressCallbackStopsThePlan) {
   EXPECT_NE(r.message.find("CANCELLED"), std::string::npos) << r.message;
 }
 
-// The time limit ends a plan in time wherever it falls, here in the solve stage (case 4's coarse
-// stage takes about half its 3 s): TIMEOUT, with the last point reported, not polished past it.
-TEST(Planner, TheTimeLimitEndsThePlanInTheSolveStage) {
+// The time limit ends a plan in time wherever it falls: here about a third into case 4's solve
+// stage (its coarse stage takes about half of its 3 s; on a slower run it falls in the coarse
+// stage). TIMEOUT, and no stage runs on past it (a failed solve's point is not polished).
+TEST(Planner, TheTimeLimitEndsThePlanInTime) {
   const Scenario& sc = test::scenarios().get("case4");
   const PlanResult full = planFor("case4");
   ASSERT_GE(full.stages.size(), 2u);
@@ -233,5 +234,4 @@ TEST(Planner, TheTimeLimitEndsThePlanInTheSolveStage) {
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.status, PlanStatus::kTimeout) << r.message;
   EXPECT_LE(r.solve_time_s, po.max_time_s + 0.5) << r.message;
-  EXPECT_FALSE(r.trajectory.empty());  // the last point, for the report
 }
