@@ -126,6 +126,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
       const PolishResult pr = polishFeasibility(*out.nlp, z0, kPolishTolerance, PolishRows::kEqualities, nullptr, 3);
       if (pr.final_violation < pr.initial_violation) z0 = pr.z;
     } catch (const std::exception&) {
+      // A rollout that diverges during the polish: the start stays as encoded, Ipopt starts there.
     }
   }
   SolverOptions so;
