@@ -294,8 +294,9 @@ int runWind(const CommonOptions& o, double step_m, std::optional<double> site) {
 /// bench --replans: mid-flight replans of each verified plan from its state a quarter, half and
 /// three quarters along it, on the plan and displaced (500 m north, 50 m lower: a tracking error
 /// under the controller's replan thresholds), each warm-started from the plan (shiftedWarmStart).
-void printReplans(const PlannerConfig& config, const SolveOptions& s,
-                  const std::vector<std::pair<std::string, PlanResult>>& plans, SolverBackend backend) {
+void printReplans(const PlannerConfig& config, const PlanOptions& options,
+                  const std::vector<std::pair<std::string, PlanResult>>& plans) {
+  const SolverBackend backend = options.backend;
   std::printf(
       "\n| case | solver | from | verified | nodes | iterations | t_f (h) | remaining of the plan (h) | wall (s) |\n"
       "|---|---|---|---|---|---|---|---|---|\n");
@@ -310,9 +311,7 @@ void printReplans(const PlannerConfig& config, const SolveOptions& s,
         if (displaced) from(kNorth) += 500.0, from(kAltitude) -= 50.0;
         Scenario sc = plan.scenario;
         sc.boundary.initial = from;
-        SolveOptions quiet = s;
-        quiet.quiet = true;
-        PlanOptions po = planOptions(quiet, backend);
+        PlanOptions po = options;
         po.warm_start = shiftedWarmStart(plan, from);
         const PlanResult r = planAscent(model, sc, po);
         times.push_back(r.solve_time_s);
@@ -390,7 +389,9 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat, bool rep
       std::vector<std::pair<std::string, PlanResult>> plans;
       for (const Row& row : rows)
         if (row.backend == b && row.r.success) plans.emplace_back(row.name, row.r);
-      printReplans(config, s, plans, b);
+      SolveOptions quiet = s;
+      quiet.quiet = true;
+      printReplans(config, planOptions(quiet, b), plans);
     }
   return 0;
 }

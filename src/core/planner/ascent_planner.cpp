@@ -105,6 +105,9 @@ int coarseStepsPerInterval(const PlanOptions& o, double t_f, int spi) {
   return std::max({kCoarseMinSteps, spi / kCoarseDivisor, static_cast<int>(std::ceil(interval_s / kCoarseMaxStepS))});
 }
 
+/// RK4 steps per control interval of the requested grid: at least min_total_steps in all.
+int stepsPerInterval(const PlanOptions& o) { return (o.min_total_steps + o.nodes - 2) / (o.nodes - 1); }
+
 /// What one stage may spend at most (besides the plan's own deadline).
 struct StageLimits {
   int iterations = kMaxStageIterations;
@@ -477,9 +480,8 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
   const bool keep_mesh = opt.warm_start && opt.warm_start->nodes >= 3;
   if (keep_mesh) {
     on_mesh = opt;
-    const int spi = (opt.min_total_steps + opt.nodes - 2) / (opt.nodes - 1);
     on_mesh.nodes = opt.warm_start->nodes;
-    on_mesh.min_total_steps = spi * (on_mesh.nodes - 1);
+    on_mesh.min_total_steps = stepsPerInterval(opt) * (on_mesh.nodes - 1);
   }
   const PlanOptions& o = keep_mesh ? on_mesh : opt;
   try {
@@ -493,7 +495,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       const InitialGuess g = guidanceGuess(optimizer, scenario);
       start = {g.controls, g.flown};
     }
-    const int spi = (o.min_total_steps + o.nodes - 2) / (o.nodes - 1);
+    const int spi = stepsPerInterval(o);
     // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
     // iteration a fraction of the cost, and multipliers to start the requested grid with), then
     // the requested grid. A warm start (a replan) goes to the requested grid directly.
