@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -63,6 +64,35 @@ TEST(ScaledWind, ScalesValuesAndEveryAltitudeDerivative) {
   }
   EXPECT_THROW(ScaledWind(nullptr, 1.0), std::invalid_argument);
   EXPECT_THROW(ScaledWind(jet, std::nan("")), std::invalid_argument);
+}
+
+TEST(BlendedWind, BlendsValuesAndEveryAltitudeDerivative) {
+  const auto jet = std::make_shared<JetStreamWind>();
+  const auto strong = std::make_shared<ScaledWind>(jet, 1.3);
+  for (double lambda : {0.0, 0.25, 1.0}) {
+    const BlendedWind w(jet, strong, lambda);
+    for (double h : {0.0, 5000.0, 12135.0, 23000.0}) {
+      const WindSample a = jet->at(h), b = strong->at(h), m = w.at(h);
+      const auto mix = [lambda](double x, double y) { return (1.0 - lambda) * x + lambda * y; };
+      EXPECT_DOUBLE_EQ(m.east_mps, mix(a.east_mps, b.east_mps));
+      EXPECT_DOUBLE_EQ(m.north_mps, mix(a.north_mps, b.north_mps));
+      EXPECT_DOUBLE_EQ(m.deast_dh, mix(a.deast_dh, b.deast_dh));
+      EXPECT_DOUBLE_EQ(m.dnorth_dh, mix(a.dnorth_dh, b.dnorth_dh));
+      EXPECT_DOUBLE_EQ(m.d2east_dh2, mix(a.d2east_dh2, b.d2east_dh2));
+      EXPECT_DOUBLE_EQ(m.d2north_dh2, mix(a.d2north_dh2, b.d2north_dh2));
+    }
+  }
+  // Blended from calm air it is the scaled wind (the ground continuation's).
+  const WindSample half = BlendedWind(std::make_shared<CalmWind>(), jet, 0.5).at(12135.0);
+  EXPECT_DOUBLE_EQ(half.east_mps, ScaledWind(jet, 0.5).at(12135.0).east_mps);
+  EXPECT_THROW(BlendedWind(nullptr, jet, 0.5), std::invalid_argument);
+  EXPECT_THROW(BlendedWind(jet, jet, std::nan("")), std::invalid_argument);
+  // The largest difference: 0.3 of the jet's largest component on the grid.
+  double peak = 0.0;
+  for (double h = 0.0; h <= 24000.0; h += 50.0)
+    peak = std::max({peak, std::abs(jet->at(h).east_mps), std::abs(jet->at(h).north_mps)});
+  EXPECT_NEAR(maxWindDifference(*jet, *strong, 0.0, 24000.0), 0.3 * peak, 1e-9);
+  EXPECT_DOUBLE_EQ(maxWindDifference(*jet, *jet, 0.0, 24000.0), 0.0);
 }
 
 TEST(JetStream, MatchesModelNotesCheckValues) {

@@ -411,33 +411,69 @@ TEST(TrackingController, SwitchesPlansWithoutAJumpInTheCommands) {
 // planner reads back.
 TEST(WindEstimator, KnowsTheLevelsFlownAndFadesToThePriorAbove) {
   const WindModelPtr prior = makeWind(test::defaultConfig().wind, "jet_stream");
-  WindEstimator est(prior, 250.0, 2000.0);
+  // A prior weight so large that the strength stays 1: the offset alone.
+  WindEstimator est(prior, 250.0, 2000.0, 1e12);
   EXPECT_TRUE(est.empty());
-  for (double h = 0.0; h < 5000.0; h += 5.0) {  // a climb to 5 km in the jet x1.2
+  for (double h = 0.0; h < 5000.0; h += 5.0) {  // a climb to 5 km in the jet plus 2 m/s east, -1 m/s north
     const WindSample w = prior->at(h);
-    est.add(h, 1.2 * w.east_mps, 1.2 * w.north_mps);
+    est.add(h, w.east_mps + 2.0, w.north_mps - 1.0);
   }
   est.add(100.0, NAN, 0.0);  // ignored
+  EXPECT_NEAR(est.strength(), 1.0, 1e-6);
   const WindProfileData p = est.profile(0.0, 26000.0, "estimated");
   ASSERT_EQ(p.altitude_m.size(), 105u);  // bin centres 125 m ... 26125 m
   for (std::size_t i = 0; i < p.altitude_m.size(); ++i) {
     const double h = p.altitude_m[i];
     const WindSample w = prior->at(h);
     if (h < 5000.0) {  // a bin's mean is its centre's value to within the profile's curvature
-      EXPECT_NEAR(p.east_mps[i], 1.2 * w.east_mps, 0.05) << h;
-      EXPECT_NEAR(p.north_mps[i], 1.2 * w.north_mps, 0.05) << h;
+      EXPECT_NEAR(p.east_mps[i], w.east_mps + 2.0, 0.05) << h;
+      EXPECT_NEAR(p.north_mps[i], w.north_mps - 1.0, 0.05) << h;
     } else if (h > 4875.0 + 2000.0) {
-      EXPECT_DOUBLE_EQ(p.east_mps[i], w.east_mps) << h;  // faded out: the prior
+      EXPECT_NEAR(p.east_mps[i], w.east_mps, 1e-6) << h;  // faded out: the prior
+    } else {                                              // the offset fading over 2 km above the top bin (4875 m)
+      const double weight = 1.0 - (h - 4875.0) / 2000.0;
+      EXPECT_NEAR(p.east_mps[i], w.east_mps + 2.0 * weight, 0.05) << h;
+      EXPECT_NEAR(p.north_mps[i], w.north_mps - 1.0 * weight, 0.05) << h;
     }
   }
-  const WindSample top = prior->at(4875.0), above = prior->at(5125.0);  // just above: most of the offset
-  EXPECT_NEAR(p.east_mps[20] - above.east_mps, (1.0 - 250.0 / 2000.0) * 0.2 * top.east_mps, 0.05);
   const std::string path = ::testing::TempDir() + "/estimated_wind.csv";
   writeWindProfileCsv(path, p);
   const LoadedWindProfile back = loadWindProfile(path);
   ASSERT_EQ(back.wind.altitude_m.size(), p.altitude_m.size());
   EXPECT_NEAR(back.wind.east_mps[7], p.east_mps[7], 1e-9);
   EXPECT_THROW(WindEstimator(nullptr), std::invalid_argument);
+  EXPECT_THROW(WindEstimator(prior, 250.0, 2000.0, -1.0), std::invalid_argument);
+}
+
+// A jet stronger than the forecast, measured on its lower flank, is expected stronger above too:
+// the prior's strength is the measured one, shrunk to 1 while the prior winds flown are weak.
+TEST(WindEstimator, LearnsThePriorsStrengthFromItsLowerFlank) {
+  const WindModelPtr prior = makeWind(test::defaultConfig().wind, "jet_stream");
+  const auto climb = [&](WindEstimator& est, double top_m, double factor) {
+    for (double h = 0.0; h < top_m; h += 5.0) {
+      const WindSample w = prior->at(h);
+      est.add(h, factor * w.east_mps, factor * w.north_mps);
+    }
+  };
+  WindEstimator exact(prior, 250.0, 2000.0, 0.0);  // no shrinkage: the least-squares ratio itself
+  EXPECT_DOUBLE_EQ(exact.strength(), 1.0);         // nothing measured
+  climb(exact, 5000.0, 1.2);
+  EXPECT_NEAR(exact.strength(), 1.2, 1e-3);
+  const WindProfileData p = exact.profile(0.0, 26000.0, "estimated");
+  for (std::size_t i = 0; i < p.altitude_m.size(); ++i) {  // the jet's core, 11-13 km: 1.2 x the prior
+    const WindSample w = prior->at(p.altitude_m[i]);
+    EXPECT_NEAR(p.east_mps[i], 1.2 * w.east_mps, 0.05 + 0.01 * std::abs(w.east_mps)) << p.altitude_m[i];
+  }
+  WindEstimator low(prior), high(prior);  // the default shrinkage
+  climb(low, 500.0, 1.2);
+  climb(high, 8000.0, 1.2);
+  EXPECT_GT(low.strength(), 1.0);
+  EXPECT_LT(low.strength(), 1.05);  // a few weak levels: still nearly the prior
+  EXPECT_GT(high.strength(), 1.15);
+  EXPECT_LT(high.strength(), 1.2);
+  WindEstimator opposite(prior, 250.0, 2000.0, 0.0);
+  climb(opposite, 8000.0, -1.0);
+  EXPECT_DOUBLE_EQ(opposite.strength(), 0.0);  // clamped: never a reversed prior
 }
 
 TEST(SimWind, ScalesValuesAndDerivatives) {

@@ -306,6 +306,13 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
     SolverOptions c;
     c.on_iteration = [](const IterationInfo&) { return false; };
     EXPECT_EQ(makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), c).status, SolverStatus::kCancelled) << toString(b);
+    if (b == SolverBackend::kIpopt) {  // a dual infeasibility beyond the bound: diverging
+      SolverOptions d;
+      d.max_dual_infeasibility = 1e-3;
+      const SolverResult r = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), d);
+      EXPECT_EQ(r.status, SolverStatus::kNumericalFailure) << r.detail;
+      EXPECT_NE(r.detail.find("diverging: dual infeasibility"), std::string::npos) << r.detail;
+    }
     toy.throw_at_eval = true;
     const SolverResult e = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), SolverOptions());
     EXPECT_TRUE(e.status == SolverStatus::kEvaluationError || e.status == SolverStatus::kInvalidProblem)

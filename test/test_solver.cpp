@@ -1,5 +1,6 @@
 // Slow end-to-end solves with the default planner options (config/planner.yaml): the paper's four
 // cases, real soundings, a mid-flight replan, and the requests that must fail.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ascent_planner/environment/scaled_wind.h"
 #include "ascent_planner/planner/ascent_planner.h"
 #include "test_helpers.h"
 
@@ -129,6 +131,38 @@ TEST(Planner, MidFlightReplanFromTheShiftedPlan) {
   EXPECT_TRUE(r.trajectory.states.front().isApprox(from));
   // The rest of the old plan is a feasible candidate: the replan takes no longer than it.
   EXPECT_LE(r.final_time_s, c2.final_time_s - c2.trajectory.time_s[c2.trajectory.size() / 2] + 60.0);
+}
+
+// A mid-flight replan in a wind the plan did not know (a new estimate: the jet 15 % stronger),
+// warm-started from the plan made in the forecast's jet: the plan's remainder is re-solved in its
+// own wind, then carried to the new one by the wind continuation; the plan verifies in the new wind.
+TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
+  const PlanResult& c2 = planFor("case2");
+  ASSERT_TRUE(c2.success) << c2.message;
+  const std::size_t k = c2.trajectory.size() / 4;
+  const State from = c2.trajectory.states[k];
+  Scenario sc = c2.scenario;
+  sc.boundary.initial = from;
+  const AirshipDynamics forecast = test::modelFor(c2.scenario);
+  const AirshipDynamics stronger = forecast.withWind(std::make_shared<ScaledWind>(forecast.environment().wind, 1.15));
+  PlanOptions po = test::planOptions();
+  po.warm_start = shiftedWarmStart(c2, from);
+  ASSERT_TRUE(po.warm_start);
+  po.warm_start->wind = forecast.environment().wind;
+  const PlanResult r = planAscent(stronger, sc, po);
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  std::vector<std::string> stages;
+  for (const StageReport& s : r.stages) stages.push_back(s.name);
+  ASSERT_GE(stages.size(), 3u);
+  EXPECT_EQ(stages.front(), "wind_0");                                         // the remainder in its own wind
+  EXPECT_NE(std::find(stages.begin(), stages.end(), "wind_1"), stages.end());  // the new wind reached
+  EXPECT_TRUE(r.trajectory.states.front().isApprox(from));
+  // In the same wind the warm start goes straight to the requested grid.
+  po.warm_start->wind = stronger.environment().wind;
+  const PlanResult same = planAscent(stronger, sc, po);
+  ASSERT_FALSE(same.stages.empty());
+  EXPECT_EQ(same.stages.front().name, "solve");
 }
 
 // The shared radiosonde sounding (smoothed, its own density, its station's elevation) plans for

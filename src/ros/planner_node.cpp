@@ -304,6 +304,8 @@ PlannerNode::Outcome PlannerNode::solve(const Job& job, const Progress& progress
         now->target_north_m == asked.target_north_m && now->target_east_m == asked.target_east_m &&
         now->target_heading_rad == asked.target_heading_rad && now->target_gamma_rad == asked.target_gamma_rad)
       po.warm_start = shiftedWarmStart(*current_plan_, asked.initial, job.keep_mesh);
+    // The wind the plan was made in: a request in another (a new estimate) continues from it.
+    if (po.warm_start && current_model_) po.warm_start->wind = current_model_->environment().wind;
   }
   ROS_INFO_STREAM_NAMED("plan", "plan_ascent: solving '"
                                     << job.scenario.name << "' (wind " << job.scenario.wind << ", "
@@ -317,6 +319,11 @@ PlannerNode::Outcome PlannerNode::solve(const Job& job, const Progress& progress
   ROS_INFO_STREAM_NAMED("plan", "plan_ascent: " << ros_conversions::statusName(ros_conversions::planStatus(r)) << " ("
                                                 << toString(r.solver_status) << ") t_f = " << r.final_time_s / 3600.0
                                                 << " h in " << r.solve_time_s << " s: " << r.message);
+  std::ostringstream stages;  // where the time went, stage by stage
+  for (const StageReport& s : r.stages)
+    stages << (stages.tellp() > 0 ? "; " : "") << s.name << " " << s.status << " " << s.iterations << " it "
+           << s.solve_time_s << " s, violation " << s.max_violation;
+  ROS_INFO_STREAM_NAMED("plan", "plan_ascent: stages: " << stages.str());
   return o;
 }
 

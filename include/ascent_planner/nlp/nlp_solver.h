@@ -55,6 +55,12 @@ struct SolverOptions {
   /// Ipopt only: successive iterations of its feasibility restoration phase at most (-1: Ipopt's
   /// own limit); more end the solve as a numerical failure. SLSQP has no restoration phase.
   int max_restoration_iterations = -1;
+  /// Ipopt only: a (scaled) dual infeasibility beyond this ends the solve as a numerical failure,
+  /// "diverging": multipliers without bound on degenerate rows. Measured (docs/BENCHMARKS.md
+  /// "Diverging solves"): converging solves stay below 2e7, none beyond 1e10 recovered, and their
+  /// next inertia corrections can take tens of seconds in one iteration (MUMPS growing its
+  /// workspace 500-fold), past any time limit, which Ipopt checks only between iterations.
+  double max_dual_infeasibility = 1e10;
   /// Use the problem's exact Hessian when it has one; otherwise (or false) a limited-memory
   /// quasi-Newton approximation.
   bool exact_hessian = true;

@@ -30,6 +30,10 @@ struct WarmStart {
   /// PlanOptions::nodes, at the options' RK4 steps per control interval: a replan on the previous
   /// plan's mesh, where its remainder (and its multipliers) is a near-solution; 0: the options' grid.
   int nodes = 0;
+  /// The wind the warm start was planned in (the previous plan's model's). When it differs from
+  /// the request's (a new wind estimate), the replan continues from this wind to the request's
+  /// (a blend of the two, planAscent); null: the request's wind.
+  WindModelPtr wind;
 };
 
 /// The settings of a plan. The first six come from config/planner.yaml (loadPlannerDefaults in

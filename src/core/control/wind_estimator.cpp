@@ -6,11 +6,23 @@
 
 namespace ascent_planner {
 
-WindEstimator::WindEstimator(WindModelPtr prior, double bin_m, double fade_m)
-    : prior_(std::move(prior)), bin_m_(bin_m), fade_m_(fade_m) {
+WindEstimator::WindEstimator(WindModelPtr prior, double bin_m, double fade_m, double prior_weight)
+    : prior_(std::move(prior)), bin_m_(bin_m), fade_m_(fade_m), prior_weight_(prior_weight) {
   if (!prior_) throw std::invalid_argument("WindEstimator: no prior wind");
   if (!(bin_m_ > 0.0 && std::isfinite(bin_m_))) throw std::invalid_argument("WindEstimator: bin must be positive");
   if (!(fade_m_ > 0.0 && std::isfinite(fade_m_))) throw std::invalid_argument("WindEstimator: fade must be positive");
+  if (!(prior_weight_ >= 0.0 && std::isfinite(prior_weight_)))
+    throw std::invalid_argument("WindEstimator: prior weight must be >= 0");
+}
+
+double WindEstimator::strength() const {
+  double pp = prior_weight_, mp = prior_weight_;
+  for (const auto& [k, b] : bins_) {
+    const WindSample p = prior_->at((k + 0.5) * bin_m_);
+    pp += p.east_mps * p.east_mps + p.north_mps * p.north_mps;
+    mp += b.east * p.east_mps + b.north * p.north_mps;
+  }
+  return pp > 0.0 ? std::clamp(mp / pp, 0.0, kMaxStrength) : 1.0;
 }
 
 void WindEstimator::setPrior(WindModelPtr prior) {
@@ -30,10 +42,11 @@ WindProfileData WindEstimator::profile(double h0, double h1, const std::string& 
   WindProfileData p;
   p.name = name;
   const long k0 = static_cast<long>(std::floor(h0 / bin_m_)), k1 = static_cast<long>(std::ceil(h1 / bin_m_));
+  const double s = strength();
   for (long k = k0; k <= k1; ++k) {
     const double h = (k + 0.5) * bin_m_;
     const WindSample w = prior_->at(h);
-    double east = w.east_mps, north = w.north_mps;
+    double east = s * w.east_mps, north = s * w.north_mps;
     const auto it = bins_.find(k);
     if (it != bins_.end()) {
       east = it->second.east;
@@ -46,8 +59,8 @@ WindProfileData WindEstimator::profile(double h0, double h1, const std::string& 
       const double hn = (nearest->first + 0.5) * bin_m_;
       const double weight = std::max(0.0, 1.0 - std::abs(h - hn) / fade_m_);
       const WindSample wn = prior_->at(hn);
-      east += weight * (nearest->second.east - wn.east_mps);
-      north += weight * (nearest->second.north - wn.north_mps);
+      east += weight * (nearest->second.east - s * wn.east_mps);
+      north += weight * (nearest->second.north - s * wn.north_mps);
     }
     p.altitude_m.push_back(h);
     p.east_mps.push_back(east);

@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <string>
 
 namespace ascent_planner {
@@ -119,11 +121,15 @@ class Adapter final : public Ipopt::TNLP {
     return hess_.allFinite();
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number inf_pr, Number, Number, Number,
-                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     const double elapsed = secondsSince(start_);
+    if (mode == Ipopt::RegularMode && inf_du > opt_.max_dual_infeasibility) {
+      diverged_ = inf_du;
+      return false;
+    }
     if (opt_.on_iteration) {
       IterationInfo info;
       info.stage = opt_.stage;
@@ -187,6 +193,11 @@ class Adapter final : public Ipopt::TNLP {
         r.status = cancelled_   ? SolverStatus::kCancelled
                    : timed_out_ ? SolverStatus::kTimeLimit
                                 : SolverStatus::kNumericalFailure;
+        if (diverged_ > 0.0) {
+          std::ostringstream d;
+          d << " (diverging: dual infeasibility " << std::setprecision(3) << diverged_ << ")";
+          r.detail += d.str();
+        }
         break;
       case Ipopt::LOCAL_INFEASIBILITY:
         r.status = SolverStatus::kInfeasible;
@@ -268,6 +279,7 @@ class Adapter final : public Ipopt::TNLP {
   bool valid_ = false;
   int evaluations_ = 0, iterations_ = 0;
   std::chrono::steady_clock::time_point start_;
+  double diverged_ = 0.0;  ///< the dual infeasibility that stopped a diverging solve (0: none did)
   bool cancelled_ = false, timed_out_ = false, finalized_ = false;
   std::string error_;
   Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;

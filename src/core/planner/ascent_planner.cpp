@@ -64,6 +64,14 @@ constexpr int kCoarseRestoration = 25;
 /// feasible), and the wind continuation is the better start.
 constexpr double kCoarseSeconds = 8.0;
 
+/// A start of controls and the states flown under them, without multipliers, on the options' grid.
+WarmStart startFrom(ControlSchedule controls, Trajectory states) {
+  WarmStart w;
+  w.controls = std::move(controls);
+  w.states = std::move(states);
+  return w;
+}
+
 /// What one phase returns: its outcome, the point it reached and the transcription it solved.
 struct PhaseResult {
   SolverResult solver;
@@ -133,12 +141,13 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
     }
   }
   SolverOptions so;
-  const bool warm_only = !earlier && c.options.warm_start;
+  // Every stage of a warm-started plan (a replan) that needs more than kMaxWarmIterations or
+  // kMaxWarmSeconds is not near the new solution (e.g. the wind changed much): better to fail
+  // over to the guess early (planAscent).
+  const bool warm = c.options.warm_start.has_value();
   so.max_time_s =
-      std::max(0.05, std::min(limits.seconds, warm_only ? std::min(c.remaining(), kMaxWarmSeconds) : c.remaining()));
-  // A warm start without multipliers that needs more than a few dozen iterations is not near
-  // the new solution (e.g. the wind changed): better to fail over to the guess early.
-  so.max_iterations = warm_only ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations;
+      std::max(0.05, std::min(limits.seconds, warm ? std::min(c.remaining(), kMaxWarmSeconds) : c.remaining()));
+  so.max_iterations = warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations;
   so.max_restoration_iterations = limits.restoration_iterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
@@ -177,50 +186,77 @@ bool farFromFeasible(const PhaseResult& p) {
 /// air). A mid-flight replan from the guess that cannot start fails fast instead: the caller (a
 /// tracking controller) keeps its plan and asks again.
 constexpr double kGroundM = 100.0;
+bool fromGround(const PlanContext& c) {
+  return c.scenario.boundary.initial(kAltitude) <= c.scenario.bounds.altitude_min_m + kGroundM;
+}
 bool continuationApplies(const PlanContext& c) {
   const WindModelPtr& w = c.model.environment().wind;
-  const bool from_ground = c.scenario.boundary.initial(kAltitude) <= c.scenario.bounds.altitude_min_m + kGroundM;
-  return from_ground && w && w->name() != "none" && c.optimizer.environment().wind;
+  return fromGround(c) && w && w->name() != "none" && c.optimizer.environment().wind;
 }
 
-/// Wind continuation (a homotopy in the wind's strength), for a request whose coarse problem
-/// Ipopt could not make feasible from the guidance law's guess: the guess of a climb through a
-/// jet stream stronger than the airship drifts far downwind, out of the airspace. The coarse
-/// problem is solved in calm air (where the guess is good), then in the wind scaled by lambda
-/// towards 1 (first half of it), each solve from the last one's point and multipliers; a step
+/// Whether the requested grid from the guess is not worth trying after the coarse solve from it:
+/// the coarse solve ended far from feasible with Ipopt unable to do better (farFromFeasible), or,
+/// mid-flight, at a limit kilometres from feasible (measured: the requested grid from the guess
+/// then diverges, tens of seconds lost to a plan that is not found).
+bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
+  return farFromFeasible(coarse) || (!fromGround(c) && coarse.solver.max_violation > kInfeasibleViolation);
+}
+
+/// Wind continuation (a homotopy in the wind), for two requests whose start Ipopt cannot make
+/// feasible in the requested wind:
+/// - from the ground, when the guidance law's guess fails the coarse solve: the guess of a climb
+///   through a jet stream stronger than the airship drifts far downwind, out of the airspace. The
+///   continuation starts in calm air (`from` = calm, `warm` empty: the guess flown in calm air,
+///   where it is good);
+/// - a replan warm-started from a plan made in another wind (a new wind estimate: `from` is the
+///   plan's wind, `warm` the plan's remainder): the old plan is a near-solution in its own wind.
+/// The coarse problem is solved in `from` first, then in the blend (1 - lambda) from + lambda wind
+/// towards lambda = 1 (first step: half of it from the ground, all of it for a replan, which is the
+/// direct replan in the new wind), each solve from the last one's point and multipliers; a step
 /// that fails is halved, one that succeeds doubled. A step close enough to the last solution
 /// converges in a few dozen Newton iterations without Ipopt's restoration phase; one that needs
 /// more than kContinuationRestoration restoration iterations in a row, kContinuationIterations
 /// in all or kContinuationSeconds is too long (a restoration iteration on the path rows costs
 /// ten normal ones). At most kContinuationSolves solves, steps no smaller than
-/// kContinuationMinStep, kContinuationBudgetS after calm air. The grid is the coarse one on the
-/// calm-air guess's t_f. Returns the coarse phase solved in the requested wind, or nothing with
-/// `reached` the largest lambda solved (-1: not even calm air).
+/// kContinuationMinStep, kContinuationBudgetS after the first. The grid is the coarse one on the
+/// start's t_f. Returns the coarse phase solved in the requested wind, or nothing with `reached`
+/// the largest lambda solved (-1: not even `from`).
 constexpr int kContinuationSolves = 8;
-constexpr double kContinuationBudgetS = 20.0;  ///< s of wall time for all the steps after calm air
+constexpr double kContinuationBudgetS = 20.0;  ///< s of wall time for all the steps after the first solve
 constexpr double kContinuationMinStep = 0.125;
-constexpr double kContinuationFirstStep = 0.5;
+constexpr double kContinuationFirstStep = 0.5, kReplanFirstStep = 1.0;
 constexpr int kContinuationIterations = 150, kContinuationRestoration = 10;
 constexpr double kContinuationSeconds = 5.0;
-std::optional<PhaseResult> windContinuation(PlanContext& c, NlpSolver& solver, int spi, double& reached,
-                                            SolverStatus& stopped) {
-  reached = -1.0;
-  stopped = SolverStatus::kConverged;
-  if (!continuationApplies(c)) return std::nullopt;
-  const WindModelPtr wind = c.optimizer.environment().wind;
+struct Continuation {
+  std::optional<PhaseResult> solved;  ///< the coarse phase in the requested wind
+  double reached = -1.0;              ///< the largest lambda solved (-1: not even `from`)
+  /// A solve ended by the plan's deadline or a cancellation (kConverged: none was).
+  SolverStatus stopped = SolverStatus::kConverged;
+  std::optional<PhaseResult> last;  ///< the last solve, whatever its outcome (for the report)
+};
+Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const WindModelPtr& from,
+                              const std::optional<WarmStart>& warm) {
+  Continuation out;
+  const WindModelPtr to = c.optimizer.environment().wind;
   std::deque<AirshipDynamics> models;  // outlive the transcriptions that reference them
-  const auto scaled = [&](double lambda) -> const AirshipDynamics& {
+  const auto blended = [&](double lambda) -> const AirshipDynamics& {
     if (lambda >= 1.0) return c.optimizer;
-    models.push_back(c.optimizer.withWind(std::make_shared<ScaledWind>(wind, lambda)));
+    models.push_back(c.optimizer.withWind(std::make_shared<BlendedWind>(from, to, lambda)));
     return models.back();
   };
-  const InitialGuess calm_guess = guidanceGuess(scaled(0.0), c.scenario);
-  const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, calm_guess.final_time_s, spi));
+  WarmStart first;
+  if (warm) {
+    first = *warm;
+  } else {
+    const InitialGuess calm_guess = guidanceGuess(blended(0.0), c.scenario);
+    first = startFrom(calm_guess.controls, calm_guess.flown);
+  }
+  const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, first.controls.endTime(), spi));
   const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
-    PlanContext at{c.model, scaled(lambda), c.scenario, c.options, c.start, c.result};
+    PlanContext at{c.model, blended(lambda), c.scenario, c.options, c.start, c.result};
     std::ostringstream name;
     name << "wind_" << lambda;
-    // Calm air from its guess has the coarse solve's limits; the steps are the continuation's.
+    // The first solve has the coarse solve's limits; the steps are the continuation's.
     const StageLimits limits =
         earlier ? StageLimits{kContinuationIterations, kContinuationRestoration, kContinuationSeconds}
                 : StageLimits{kMaxStageIterations, kCoarseRestoration, kCoarseSeconds};
@@ -230,31 +266,44 @@ std::optional<PhaseResult> windContinuation(PlanContext& c, NlpSolver& solver, i
     const SolverStatus s = p.solver.status;
     // A step cut short by its own time limit is a failed step; the plan's deadline is not.
     if (s != SolverStatus::kCancelled && !(s == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) return false;
-    stopped = s;
+    out.stopped = s;
     return true;
   };
-  PhaseResult last = solveAt(0.0, {calm_guess.controls, calm_guess.flown}, nullptr);
-  if (interrupted(last) || !goodStart(last)) return std::nullopt;
-  reached = 0.0;
-  double step = kContinuationFirstStep;
+  PhaseResult last = solveAt(0.0, first, nullptr);
+  if (interrupted(last) || !goodStart(last)) return out.last = std::move(last), std::move(out);
+  out.reached = 0.0;
+  double step = warm ? kReplanFirstStep : kContinuationFirstStep;
   const auto t0 = Clock::now();
   for (int solves = 1;
        solves < kContinuationSolves && step >= kContinuationMinStep && secondsSince(t0) < kContinuationBudgetS;
        ++solves) {
-    const double lambda = std::min(1.0, reached + step);
+    const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
-    PhaseResult next = solveAt(lambda, {n.schedule(last.solver.z), n.trajectory(last.solver.z)}, &last);
-    if (interrupted(next)) return std::nullopt;
+    PhaseResult next = solveAt(lambda, startFrom(n.schedule(last.solver.z), n.trajectory(last.solver.z)), &last);
+    if (interrupted(next)) return out.last = std::move(next), std::move(out);
     if (!goodStart(next)) {
-      step = 0.5 * (lambda - reached);
+      step = 0.5 * (lambda - out.reached);
       continue;
     }
-    if (lambda >= 1.0) return next;
-    reached = lambda;
+    if (lambda >= 1.0) return out.solved = std::move(next), std::move(out);
+    out.reached = lambda;
     last = std::move(next);
     step *= 2.0;
   }
-  return std::nullopt;
+  out.last = std::move(last);
+  return out;
+}
+
+/// The wind (of the optimization model) a warm start was planned in, when it differs from the
+/// request's by more than kWindChangeMps on the airspace's altitudes; else null.
+constexpr double kWindChangeMps = 0.05;
+WindModelPtr changedWarmWind(const PlanContext& c) {
+  const std::optional<WarmStart>& w = c.options.warm_start;
+  if (!w || !w->wind || !c.model.environment().wind) return nullptr;
+  const ConstraintBounds& b = c.scenario.bounds;
+  if (maxWindDifference(*w->wind, *c.model.environment().wind, b.altitude_min_m, b.altitude_max_m) <= kWindChangeMps)
+    return nullptr;
+  return c.model.withWind(w->wind).forOptimization().environment().wind;
 }
 
 /// A plan polished onto a grid of the model itself (not its extension), with the real bounds.
@@ -493,12 +542,13 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       start = *o.warm_start;
     } else {
       const InitialGuess g = guidanceGuess(optimizer, scenario);
-      start = {g.controls, g.flown};
+      start = startFrom(g.controls, g.flown);
     }
     const int spi = stepsPerInterval(o);
     // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
     // iteration a fraction of the cost, and multipliers to start the requested grid with), then
-    // the requested grid. A warm start (a replan) goes to the requested grid directly.
+    // the requested grid. A warm start (a replan) goes to the requested grid directly, or, when its
+    // plan was made in another wind, through a wind continuation on the coarse grid.
     std::optional<PhaseResult> coarse;
     if (o.backend == SolverBackend::kIpopt && !o.warm_start) {
       const int spi_coarse = coarseStepsPerInterval(o, start.controls.endTime(), spi);
@@ -516,16 +566,18 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       // the request is locally infeasible. It may be globally (an airspace the jet stream must
       // leave), or only the guess is (a climb drifting downwind): the wind continuation decides.
       if (!coarse || !goodStart(*coarse)) {
-        double reached = -1.0;
-        SolverStatus stopped = SolverStatus::kConverged;
-        std::optional<PhaseResult> continued = windContinuation(c, *solver, spi, reached, stopped);
-        if (stopped != SolverStatus::kConverged) {
-          res.solver_status = stopped;
-          return finish(statusOf(stopped), std::string(toString(stopped)) + " in the wind continuation");
+        Continuation cont;
+        if (continuationApplies(c))
+          cont = windContinuation(c, *solver, spi, std::make_shared<CalmWind>(), std::nullopt);
+        const double reached = cont.reached;
+        if (cont.stopped != SolverStatus::kConverged) {
+          res.solver_status = cont.stopped;
+          return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) + " in the wind continuation");
         }
+        std::optional<PhaseResult>& continued = cont.solved;
         if (continued) {
           coarse = std::move(continued);
-        } else if (continuationApplies(c) || (coarse && farFromFeasible(*coarse))) {
+        } else if (continuationApplies(c) || (coarse && hopelessFromGuess(c, *coarse))) {
           // Neither start made the coarse problem feasible (or, without a continuation, the
           // coarse solve ended kilometres from feasible): the request may be infeasible (an
           // airspace the jet must leave), and the requested grid from the guess would only cost
@@ -559,9 +611,37 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       // multipliers, far closer than the guess.
       if (coarse && goodStart(*coarse)) {
         const MultipleShooting& nc = *coarse->nlp;
-        start = {nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z)};
+        start = startFrom(nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z));
       } else {
         coarse.reset();  // start the requested grid from the guess itself
+      }
+    } else if (o.backend == SolverBackend::kIpopt) {
+      // A replan from a plan made in another wind (a new wind estimate): its remainder is a
+      // near-solution in that wind, and the continuation carries it to the request's.
+      if (const WindModelPtr old_wind = changedWarmWind(c)) {
+        Continuation cont = windContinuation(c, *solver, spi, old_wind, start);
+        if (cont.stopped != SolverStatus::kConverged) {
+          res.solver_status = cont.stopped;
+          return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) +
+                                                    " in the wind continuation from the previous plan's wind");
+        }
+        if (!cont.solved) {
+          res.solver_status = cont.last ? cont.last->solver.status : SolverStatus::kNumericalFailure;
+          std::ostringstream msg;
+          msg << "the previous plan did not carry over to the new wind: ";
+          if (cont.reached < 0.0)
+            msg << "its remainder could not be solved again from the new state in its own wind";
+          else
+            msg << "continued " << static_cast<int>(100.0 * cont.reached) << " % of the way from its wind";
+          if (cont.last) {
+            msg << " (last step " << toString(cont.last->solver.status) << ", " << cont.last->solver.detail << ")";
+            recordPlan(c, *cont.last->nlp, cont.last->solver.z, std::numeric_limits<double>::infinity());
+          }
+          return finish(PlanStatus::kNotConverged, msg.str());
+        }
+        coarse = std::move(cont.solved);
+        const MultipleShooting& nc = *coarse->nlp;
+        start = startFrom(nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z));
       }
     }
     PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr);
@@ -676,7 +756,9 @@ std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const Stat
       u.push_back(previous.schedule.controls()[k]);
     }
   if (t.size() < 2) return std::nullopt;
-  WarmStart w{ControlSchedule(t, u), {}, previous.multipliers.shifted(ts), keep_mesh && left >= 3 ? left : 0};
+  WarmStart w = startFrom(ControlSchedule(t, u), {});
+  w.multipliers = previous.multipliers.shifted(ts);
+  w.nodes = keep_mesh && left >= 3 ? left : 0;
   // The plan's heading is continuous (a helix turns it past 2 pi); the request's may be on another
   // branch (validateScenario wraps it to [0, 2 pi)): the remainder moves onto the branch of `from`.
   const double branch = 2.0 * kPi * std::round((from(kHeading) - tr.states[best](kHeading)) / (2.0 * kPi));
