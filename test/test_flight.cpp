@@ -460,7 +460,7 @@ TEST(WindEstimator, LearnsThePriorsStrengthFromItsLowerFlank) {
   climb(exact, 5000.0, 1.2);
   EXPECT_NEAR(exact.strength(), 1.2, 1e-3);
   const WindProfileData p = exact.profile(0.0, 26000.0, "estimated");
-  for (std::size_t i = 0; i < p.altitude_m.size(); ++i) {  // the jet's core, 11-13 km: 1.2 x the prior
+  for (std::size_t i = 0; i < p.altitude_m.size(); ++i) {  // every level, the core above included: 1.2 x
     const WindSample w = prior->at(p.altitude_m[i]);
     EXPECT_NEAR(p.east_mps[i], 1.2 * w.east_mps, 0.05 + 0.01 * std::abs(w.east_mps)) << p.altitude_m[i];
   }
