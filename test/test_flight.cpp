@@ -476,6 +476,34 @@ TEST(WindEstimator, LearnsThePriorsStrengthFromItsLowerFlank) {
   EXPECT_DOUBLE_EQ(opposite.strength(), 0.0);  // clamped: never a reversed prior
 }
 
+// Winds that do not follow the prior's shape say little about its strength: a low-level wind
+// 12 m/s stronger than a jet forecast's (a sounding's surface flow) is an offset, not a jet twice
+// as strong, while the same levels scaled exactly still give the scale.
+TEST(WindEstimator, DoesNotRescaleAPriorWhoseShapeTheWindsDoNotFollow) {
+  const WindModelPtr prior = makeWind(test::defaultConfig().wind, "jet_stream");
+  WindEstimator offset(prior), scaled(prior);
+  double mp = 0.0, pp = 0.0;  // the ratio the residuals are not allowed to inflate
+  for (double h = 0.0; h < 1000.0; h += 5.0) {
+    const WindSample w = prior->at(h);
+    offset.add(h, w.east_mps + 12.0, w.north_mps);
+    scaled.add(h, 1.2 * w.east_mps, 1.2 * w.north_mps);
+  }
+  for (int k = 0; k < 4; ++k) {
+    const WindSample w = prior->at(125.0 + 250.0 * k);
+    const WindSample m = {w.east_mps + 12.0, w.north_mps};
+    mp += m.east_mps * w.east_mps + m.north_mps * w.north_mps;
+    pp += w.east_mps * w.east_mps + w.north_mps * w.north_mps;
+  }
+  ASSERT_GT((mp + 100.0) / (pp + 100.0), 1.5);  // the ratio with the nominal weight alone
+  EXPECT_GT(offset.strength(), 1.0);
+  EXPECT_LT(offset.strength(), 1.15);
+  EXPECT_GT(scaled.strength(), 1.0);  // exactly scaled: the nominal shrinkage of a few weak levels
+  EXPECT_NEAR(scaled.strength(), (1.2 * pp + 100.0) / (pp + 100.0), 0.01);  // bin means, not centres
+  // The offset is kept where it was measured and fades above.
+  const WindProfileData p = offset.profile(0.0, 26000.0, "estimated");
+  EXPECT_NEAR(p.east_mps[1], prior->at(p.altitude_m[1]).east_mps + 12.0, 0.05);
+}
+
 TEST(SimWind, ScalesValuesAndDerivatives) {
   const auto& c = test::defaultConfig();
   SimWindSpec s;

@@ -336,6 +336,50 @@ TEST(FeasibilityPolish, RestoresTheEqualityAndKeepsTheBox) {
   EXPECT_GT(e.z(0) - e.z(1), 1.0);
 }
 
+/// Two rows of one group (as one path constraint at neighbouring RK4 steps): z0 <= 1 and
+/// z0 + 0.1 z1^2 <= 1, no equality, z in [-5, 5]^2.
+struct GroupToy : NlpProblem {
+  std::vector<NlpBlock> vb{{"z", 0, 2}}, cb{{"in", 0, 2}};
+  SparsityPattern pat, hess;
+  GroupToy() { pat.add(0, 0), pat.add(1, 0), pat.add(1, 1); }
+  int numVariables() const override { return 2; }
+  int numConstraints() const override { return 2; }
+  const std::vector<NlpBlock>& variableBlocks() const override { return vb; }
+  const std::vector<NlpBlock>& constraintBlocks() const override { return cb; }
+  Eigen::VectorXd variableLower() const override { return Eigen::Vector2d(-5, -5); }
+  Eigen::VectorXd variableUpper() const override { return Eigen::Vector2d(5, 5); }
+  Eigen::VectorXd constraintLower() const override { return Eigen::Vector2d::Constant(-HUGE_VAL); }
+  Eigen::VectorXd constraintUpper() const override { return Eigen::Vector2d(1, 1); }
+  const SparsityPattern& jacobianPattern() const override { return pat; }
+  bool hasHessian() const override { return false; }
+  const SparsityPattern& hessianPattern() const override { return hess; }
+  void evaluate(const Eigen::VectorXd& z, bool deriv, NlpData& d) override {
+    d.objective = 0.0;
+    d.constraints << z(0), z(0) + 0.1 * z(1) * z(1);
+    d.has_derivatives = deriv;
+    if (deriv) {
+      d.gradient.setZero();
+      d.jacobian << 1, 1, 0.2 * z(1);
+    }
+  }
+  void hessian(const Eigen::VectorXd&, double, const Eigen::VectorXd&, Eigen::VectorXd&) override {}
+};
+
+// The first iteration pins the group's worst row to its bound; the curvature leaves it violated
+// by the step's second-order term, and the second pushes it inside by that much: feasible in two
+// steps, inside by a margin, not crawling onto the bound.
+TEST(FeasibilityPolish, PushesAGroupViolatedAgainInsideItsBound) {
+  GroupToy toy;
+  const std::vector<int> one_group = {0, 0};
+  const PolishResult r = polishFeasibility(toy, Eigen::Vector2d(1.2, 1.0), 1e-12, PolishRows::kAll, &one_group);
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(r.iterations, 2);
+  const double second = r.z(0) + 0.1 * r.z(1) * r.z(1);
+  EXPECT_LT(second, 1.0 - 1e-4);  // inside by about the first step's second-order term
+  EXPECT_GT(second, 1.0 - 1e-2);  // not far: the move stays of the order of the violation
+  EXPECT_LT(r.z(0), 1.0);
+}
+
 TEST(GuidanceGuess, FliesToTheStationAtTheArrivalHeading) {
   for (const char* name : {"case1", "case2"}) {
     const Scenario& sc = test::scenarios().get(name);

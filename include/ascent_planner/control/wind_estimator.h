@@ -20,7 +20,12 @@ namespace ascent_planner {
 /// bins, shrunk to 1 by prior_weight (m/s)^2 of prior wind squared: s = (sum m.p + w) / (sum p.p + w),
 /// clamped to [0, kMaxStrength]: the posterior mean of s for a prior s ~ N(1, sigma_s^2) and bins
 /// measured with an error sigma_m, prior_weight = (sigma_m / sigma_s)^2; the default 100 (m/s)^2 is
-/// a forecast's strength known to 20 % and 2 m/s per bin (turbulence and the bin's spread). A
+/// a forecast's strength known to 20 % and kBinErrorMps = 2 m/s per bin (turbulence and the
+/// bin's spread). Where the measurements scatter about s times the prior by more than that (the
+/// root mean square per component of measured - s prior), sigma_m is that scatter: the weight
+/// grows by (scatter / kBinErrorMps)^2, and a prior whose shape the measured winds do not follow
+/// is rescaled little (a sounding's 15 m/s at 1 km against a jet forecast's 3 m/s there says
+/// nothing about the forecast's core at 12 km). A
 /// forecast's jet stream is more often too weak or too strong than misplaced: flown through its
 /// lower flank, the airship learns how strong the core above will be before it gets there, instead
 /// of replanning in the forecast's core until it flies into it.
@@ -38,6 +43,8 @@ class WindEstimator {
   /// The prior's measured strength s (1 with no measurement).
   double strength() const;
   static constexpr double kMaxStrength = 3.0;
+  /// m/s: the error of a bin's mean the prior weight assumes (see the class comment).
+  static constexpr double kBinErrorMps = 2.0;
   /// Levels every bin_m from min_altitude_m to max_altitude_m (bin centres of measured bins).
   WindProfileData profile(double min_altitude_m, double max_altitude_m, const std::string& name) const;
 

@@ -25,7 +25,10 @@ enum class PolishRows {
   kEqualities,  ///< the equality rows only (inequality rows move by the small step, unchecked)
   /// The equality rows and the violated inequality rows, pinned to their bound; of rows that
   /// share a group (e.g. one path constraint at the steps of one shooting segment, nearly
-  /// dependent) only the most violated one per iteration.
+  /// dependent) only the most violated one per iteration. A group violated again after an
+  /// iteration pinned one of its rows is pushed inside its bound by its violation, so that its
+  /// other rows follow (without, the violation moves from step to step of the segment and the
+  /// polish zig-zags: up to 17 iterations after a replan, 8 with, docs/BENCHMARKS.md).
   kAll,
 };
 

@@ -67,6 +67,9 @@ struct SolverOptions {
   /// Ipopt only: start the barrier parameter small and the slacks at the given multipliers,
   /// for a start close to a solution (a replan or a refinement).
   bool warm_start = false;
+  /// Ipopt only: MUMPS' relative pivot tolerance (0: Ipopt's own, 1e-6). Ipopt raises it itself,
+  /// up to its mumps_pivtolmax, when a factorization is not accurate enough.
+  double pivot_tolerance = 0.0;
   /// Multipliers for a warm start: of the constraint rows and of the variable bounds (z_l, z_u),
   /// in SolverResult's convention; each may be empty.
   Eigen::VectorXd warm_multipliers, warm_lower_multipliers, warm_upper_multipliers;

@@ -16,13 +16,22 @@ WindEstimator::WindEstimator(WindModelPtr prior, double bin_m, double fade_m, do
 }
 
 double WindEstimator::strength() const {
-  double pp = prior_weight_, mp = prior_weight_;
+  if (bins_.empty()) return 1.0;
+  double pp = 0.0, mp = 0.0, mm = 0.0;  // sums over the bins of p.p, m.p, m.m, (m/s)^2
   for (const auto& [k, b] : bins_) {
     const WindSample p = prior_->at((k + 0.5) * bin_m_);
     pp += p.east_mps * p.east_mps + p.north_mps * p.north_mps;
     mp += b.east * p.east_mps + b.north * p.north_mps;
+    mm += b.east * b.east + b.north * b.north;
   }
-  return pp > 0.0 ? std::clamp(mp / pp, 0.0, kMaxStrength) : 1.0;
+  const auto ratio = [&](double w) { return pp + w > 0.0 ? std::clamp((mp + w) / (pp + w), 0.0, kMaxStrength) : 1.0; };
+  // The bins' error is what the scaled prior leaves unexplained, per component, when that is
+  // more than the kBinErrorMps the prior weight assumes: a prior whose shape the measurements do
+  // not follow (a sounding's low-level wind against a forecast's jet) says little about its
+  // strength, and its ratio is shrunk harder.
+  const double s = ratio(prior_weight_);
+  const double residual = std::max(0.0, mm - 2.0 * s * mp + s * s * pp) / (2.0 * static_cast<double>(bins_.size()));
+  return ratio(prior_weight_ * std::max(1.0, residual / (kBinErrorMps * kBinErrorMps)));
 }
 
 void WindEstimator::setPrior(WindModelPtr prior) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -59,6 +60,7 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
   NlpData d = p.createData(), trial = p.createData();
   p.evaluate(r.z, true, d);
   r.initial_violation = r.final_violation = violation(d);
+  std::set<int> pinned_groups;  // groups whose worst row an earlier iteration pinned
   for (r.iterations = 0; r.iterations < max_it && r.final_violation > tol; ++r.iterations) {
     const SparseMatrixRM J = jacobianMatrix(p, d);
     std::vector<int> rows;
@@ -71,8 +73,12 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
       }
       const double v = std::max(cl(i) - d.constraints(i), d.constraints(i) - cu(i));
       if (!all || v <= 0.0) continue;
-      target(i) = d.constraints(i) < cl(i) ? cl(i) : cu(i);
       const int g = groups && (*groups)[i] >= 0 ? (*groups)[i] : -1 - i;
+      // A group violated again after its worst row was pinned (its rows nearly dependent, the
+      // violation moving to a neighbour) is pushed inside by its violation, so that its other rows
+      // follow: one or two steps instead of a zig-zag of a dozen.
+      const double inside = pinned_groups.count(g) ? v : 0.0;
+      target(i) = d.constraints(i) < cl(i) ? cl(i) + inside : cu(i) - inside;
       const auto it = worst_of_group.find(g);
       if (it == worst_of_group.end()) {
         worst_of_group[g] = i;
@@ -81,7 +87,10 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
         if (v > std::max(cl(j) - d.constraints(j), d.constraints(j) - cu(j))) it->second = i;
       }
     }
-    for (const auto& kv : worst_of_group) rows.push_back(kv.second);
+    for (const auto& kv : worst_of_group) {
+      rows.push_back(kv.second);
+      pinned_groups.insert(kv.first);
+    }
     if (rows.empty()) break;
     std::vector<char> fixed(n, 0);
     Eigen::VectorXd dz = Eigen::VectorXd::Zero(n), fixed_step = Eigen::VectorXd::Zero(n);

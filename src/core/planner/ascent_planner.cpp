@@ -38,6 +38,10 @@ constexpr int kMaxStageIterations = 400;
 /// made again from the guess.
 constexpr int kMaxWarmIterations = 150;
 constexpr double kMaxWarmSeconds = 10.0;
+/// MUMPS' pivot tolerance of a solve started from a previous plan's point and multipliers: at
+/// Ipopt's 1e-6 its factorizations delayed pivots and grew their workspace, each taking 2-3x as
+/// long as one of a cold start's finer grid (docs/BENCHMARKS.md "Replanning").
+constexpr double kReplanPivotTolerance = 1e-10;
 /// Scaled constraint violation (the transcription scales positions by 10 km, V by 10 m/s, gamma by
 /// 0.1 rad: 1 is kilometres off) above which a
 /// failed coarse solve counts as infeasible rather than numerically stuck near a solution.
@@ -160,6 +164,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   } else if (!earlier && out.nlp->readMultipliers(start.multipliers, start.controls.endTime(), so.warm_multipliers,
                                                   so.warm_lower_multipliers, so.warm_upper_multipliers)) {
     so.warm_start = true;  // a replan: the previous plan's multipliers, shifted to the new start
+    so.pivot_tolerance = kReplanPivotTolerance;
   }
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
