@@ -38,10 +38,11 @@ constexpr int kMaxStageIterations = 400;
 /// made again from the guess.
 constexpr int kMaxWarmIterations = 150;
 constexpr double kMaxWarmSeconds = 10.0;
-/// MUMPS' pivot tolerance of a solve started from a previous plan's point and multipliers: at
-/// Ipopt's 1e-6 its factorizations delayed pivots and grew their workspace, each taking 2-3x as
-/// long as one of a cold start's finer grid (docs/BENCHMARKS.md "Replanning").
-constexpr double kReplanPivotTolerance = 1e-10;
+/// MUMPS' pivot tolerance of a solve started from an earlier solve's point and multipliers (a
+/// replan, a finer grid, a continuation step): at Ipopt's 1e-6 a replan's factorizations delayed
+/// pivots and grew their workspace, each taking 2-3x as long as one of a cold start's finer grid
+/// (docs/BENCHMARKS.md "Replanning").
+constexpr double kWarmPivotTolerance = 1e-10;
 /// Scaled constraint violation (the transcription scales positions by 10 km, V by 10 m/s, gamma by
 /// 0.1 rad: 1 is kilometres off) above which a
 /// failed coarse solve counts as infeasible rather than numerically stuck near a solution.
@@ -164,8 +165,8 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   } else if (!earlier && out.nlp->readMultipliers(start.multipliers, start.controls.endTime(), so.warm_multipliers,
                                                   so.warm_lower_multipliers, so.warm_upper_multipliers)) {
     so.warm_start = true;  // a replan: the previous plan's multipliers, shifted to the new start
-    so.pivot_tolerance = kReplanPivotTolerance;
   }
+  if (so.warm_start) so.pivot_tolerance = kWarmPivotTolerance;
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
   return out;
