@@ -323,6 +323,21 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
   EXPECT_THROW(parseSolverBackend("cplex"), std::invalid_argument);
 }
 
+// The pivot tolerance reaches MUMPS through Ipopt: a valid one solves as before, one Ipopt
+// rejects (mumps_pivtol must lie in [0, 1]) ends before any iteration.
+TEST(Backends, IpoptTakesThePivotTolerance) {
+  Toy toy;
+  SolverOptions o;
+  o.pivot_tolerance = 1e-10;
+  const SolverResult r = makeSolver(SolverBackend::kIpopt)->solve(toy, Eigen::Vector2d(3, -1), o);
+  EXPECT_EQ(r.status, SolverStatus::kConverged) << r.detail;
+  EXPECT_NEAR(r.z(0), 0.5, 1e-6);
+  o.pivot_tolerance = 2.0;
+  const SolverResult bad = makeSolver(SolverBackend::kIpopt)->solve(toy, Eigen::Vector2d(3, -1), o);
+  EXPECT_EQ(bad.status, SolverStatus::kInvalidProblem) << bad.detail;
+  EXPECT_EQ(bad.iterations, 0);
+}
+
 TEST(FeasibilityPolish, RestoresTheEqualityAndKeepsTheBox) {
   Toy toy;
   const PolishResult r = polishFeasibility(toy, Eigen::Vector2d(4.9, 0.0), 1e-12);

@@ -306,7 +306,13 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   // factorization (measured: a tenth of the solve); MUMPS' own default suffices, and Ipopt
   // enlarges it when a factorization needs more.
   app->Options()->SetIntegerValue("mumps_mem_percent", 20);
-  if (options.pivot_tolerance > 0.0) app->Options()->SetNumericValue("mumps_pivtol", options.pivot_tolerance);
+  if (options.pivot_tolerance > 0.0 && !app->Options()->SetNumericValue("mumps_pivtol", options.pivot_tolerance)) {
+    SolverResult r;
+    r.z = z0;
+    r.status = SolverStatus::kInvalidProblem;
+    r.detail = "Ipopt rejected the pivot tolerance " + std::to_string(options.pivot_tolerance);
+    return r;
+  }
   // Inertia correction: far from feasible the Lagrangian's Hessian can be so indefinite that
   // Ipopt raises delta_w to 1e12 and beyond (default cap 1e20), one MUMPS factorization per try,
   // seconds per iteration. A step that needs more than 1e8 is no Newton step; Ipopt then goes to
