@@ -38,10 +38,12 @@ constexpr int kMaxStageIterations = 400;
 /// made again from the guess.
 constexpr int kMaxWarmIterations = 150;
 constexpr double kMaxWarmSeconds = 10.0;
-/// MUMPS' pivot tolerance of a solve started from an earlier solve's point and multipliers (a
-/// replan, a finer grid, a continuation step): at Ipopt's 1e-6 a replan's factorizations delayed
+/// MUMPS' pivot tolerance of a replan's solves and of the wind continuation's steps, started from
+/// an earlier solve's point and multipliers: at Ipopt's 1e-6 a replan's factorizations delayed
 /// pivots and grew their workspace, each taking 2-3x as long as one of a cold start's finer grid
-/// (docs/BENCHMARKS.md "Replanning").
+/// (docs/BENCHMARKS.md "Replanning"). Not on a cold plan's requested grid after its coarse solve:
+/// there it saves little, and two plans of one request in one process then differ in t_f by
+/// 1e-8 relative (MUMPS' pivoting order), where Ipopt's default keeps them identical.
 constexpr double kWarmPivotTolerance = 1e-10;
 /// Scaled constraint violation (the transcription scales positions by 10 km, V by 10 m/s, gamma by
 /// 0.1 rad: 1 is kilometres off) above which a
@@ -126,6 +128,7 @@ struct StageLimits {
   int iterations = kMaxStageIterations;
   int restoration_iterations = -1;  ///< successive; -1: the backend's own
   double seconds = std::numeric_limits<double>::infinity();
+  double pivot_tolerance = 0.0;  ///< SolverOptions::pivot_tolerance of a warm-started stage (0: the backend's own)
 };
 
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
@@ -165,8 +168,9 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   } else if (!earlier && out.nlp->readMultipliers(start.multipliers, start.controls.endTime(), so.warm_multipliers,
                                                   so.warm_lower_multipliers, so.warm_upper_multipliers)) {
     so.warm_start = true;  // a replan: the previous plan's multipliers, shifted to the new start
+    so.pivot_tolerance = kWarmPivotTolerance;
   }
-  if (so.warm_start) so.pivot_tolerance = kWarmPivotTolerance;
+  if (so.warm_start && limits.pivot_tolerance > 0.0) so.pivot_tolerance = limits.pivot_tolerance;
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
   return out;
@@ -263,9 +267,9 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     std::ostringstream name;
     name << "wind_" << lambda;
     // The first solve has the coarse solve's limits; the steps are the continuation's.
-    const StageLimits limits =
-        earlier ? StageLimits{kContinuationIterations, kContinuationRestoration, kContinuationSeconds}
-                : StageLimits{kMaxStageIterations, kCoarseRestoration, kCoarseSeconds};
+    const StageLimits limits = earlier ? StageLimits{kContinuationIterations, kContinuationRestoration,
+                                                     kContinuationSeconds, kWarmPivotTolerance}
+                                       : StageLimits{kMaxStageIterations, kCoarseRestoration, kCoarseSeconds};
     return solvePhase(at, solver, name.str(), steps_per_interval, start, earlier, limits);
   };
   const auto interrupted = [&](const PhaseResult& p) {
