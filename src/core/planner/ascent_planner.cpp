@@ -128,7 +128,7 @@ struct StageLimits {
   int iterations = kMaxStageIterations;
   int restoration_iterations = -1;  ///< successive; -1: the backend's own
   double seconds = std::numeric_limits<double>::infinity();
-  double pivot_tolerance = 0.0;  ///< SolverOptions::pivot_tolerance of a warm-started stage (0: the backend's own)
+  bool warm_pivot_tolerance = false;  ///< kWarmPivotTolerance when the stage is warm-started
 };
 
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
@@ -170,7 +170,9 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
     so.warm_start = true;  // a replan: the previous plan's multipliers, shifted to the new start
     so.pivot_tolerance = kWarmPivotTolerance;
   }
-  if (so.warm_start && limits.pivot_tolerance > 0.0) so.pivot_tolerance = limits.pivot_tolerance;
+  // Every warm-started solve of a replan, and a continuation step (limits), has the warm pivot
+  // tolerance; a cold plan's requested grid after its coarse solve keeps Ipopt's.
+  if (so.warm_start && (warm || limits.warm_pivot_tolerance)) so.pivot_tolerance = kWarmPivotTolerance;
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
   return out;
@@ -267,9 +269,9 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     std::ostringstream name;
     name << "wind_" << lambda;
     // The first solve has the coarse solve's limits; the steps are the continuation's.
-    const StageLimits limits = earlier ? StageLimits{kContinuationIterations, kContinuationRestoration,
-                                                     kContinuationSeconds, kWarmPivotTolerance}
-                                       : StageLimits{kMaxStageIterations, kCoarseRestoration, kCoarseSeconds};
+    const StageLimits limits =
+        earlier ? StageLimits{kContinuationIterations, kContinuationRestoration, kContinuationSeconds, true}
+                : StageLimits{kMaxStageIterations, kCoarseRestoration, kCoarseSeconds};
     return solvePhase(at, solver, name.str(), steps_per_interval, start, earlier, limits);
   };
   const auto interrupted = [&](const PhaseResult& p) {
