@@ -168,7 +168,6 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   } else if (!earlier && out.nlp->readMultipliers(start.multipliers, start.controls.endTime(), so.warm_multipliers,
                                                   so.warm_lower_multipliers, so.warm_upper_multipliers)) {
     so.warm_start = true;  // a replan: the previous plan's multipliers, shifted to the new start
-    so.pivot_tolerance = kWarmPivotTolerance;
   }
   // Every warm-started solve of a replan, and a continuation step (limits), has the warm pivot
   // tolerance; a cold plan's requested grid after its coarse solve keeps Ipopt's.
