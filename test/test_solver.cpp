@@ -165,6 +165,48 @@ TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
   EXPECT_EQ(same.stages.front().name, "solve");
 }
 
+// Mid-flight replans into jets 30 % and 60 % stronger than their plan's, 5 km up, where the
+// airship can no longer stay inside the airspace's eastern bound: they fail, and fail the short
+// way (a replanning controller waits for them): the continuation from the plan's wind takes its
+// one step and does not halve it (x1.6: the step fails), and from the guess the requested grid is
+// not tried after a coarse solve that is no good start (x1.3), nor when the guess is too long for
+// a coarse solve (x1.6: it never arrives).
+TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
+  const PlanResult& c2 = planFor("case2");
+  ASSERT_TRUE(c2.success) << c2.message;
+  std::size_t k = 0;
+  while (k + 1 < c2.trajectory.size() && c2.trajectory.states[k](kAltitude) < 5000.0) ++k;
+  const State from = c2.trajectory.states[k];
+  Scenario sc = c2.scenario;
+  sc.boundary.initial = from;
+  const AirshipDynamics forecast = test::modelFor(c2.scenario);
+  for (double scale : {1.3, 1.6}) {
+    SCOPED_TRACE("jet x" + std::to_string(scale));
+    const AirshipDynamics stronger =
+        forecast.withWind(std::make_shared<ScaledWind>(forecast.environment().wind, scale));
+    PlanOptions po = test::planOptions();
+    po.warm_start = shiftedWarmStart(c2, from);
+    ASSERT_TRUE(po.warm_start);
+    po.warm_start->wind = forecast.environment().wind;
+    const PlanResult r = planAscent(stronger, sc, po);
+    EXPECT_FALSE(r.success) << "planned: pick a stronger jet";
+    std::vector<std::string> names;
+    std::ostringstream all;
+    for (const StageReport& s : r.stages) names.push_back(s.name), all << s.name << ' ';
+    const auto has = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+    ASSERT_TRUE(has("warm_wind_1")) << all.str();  // the continuation's one step was tried ...
+    for (const std::string& n : names)             // ... and not halved
+      if (n.rfind("warm_wind_", 0) == 0) EXPECT_TRUE(n == "warm_wind_0" || n == "warm_wind_1") << all.str();
+    // A coarse solve from the guess is a good start when converged or within the planner's
+    // near-feasible violation (0.1 scaled); else, or without one, no requested grid follows.
+    const auto coarse =
+        std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "coarse"; });
+    const bool good = coarse != r.stages.end() && (coarse->status == "CONVERGED" || coarse->max_violation <= 0.1);
+    if (!good) EXPECT_FALSE(has("solve")) << all.str();
+    EXPECT_NE(r.message.find("from the guess after the warm start failed"), std::string::npos) << r.message;
+  }
+}
+
 // The shared radiosonde sounding (smoothed, its own density, its station's elevation) plans for
 // the weights of cases 2-4, and so does the sounding cut at 15 km when its last wind is held.
 TEST(Planner, TheSharedSoundingPlansForCases2To4AndCutWithHoldWind) {

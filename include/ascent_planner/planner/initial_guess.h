@@ -15,6 +15,8 @@ struct InitialGuess {
   ControlSchedule controls;
   Trajectory flown;
   double final_time_s = 0.0;
+  /// Whether the guidance law reached the station (else `flown` ends at its time limit).
+  bool arrived = true;
 };
 
 /// The cold-start guess: a feedback guidance law flown through the model itself, the same law for

@@ -205,12 +205,13 @@ bool continuationApplies(const PlanContext& c) {
   return fromGround(c) && w && w->name() != "none" && c.optimizer.environment().wind;
 }
 
-/// Whether the requested grid from the guess is not worth trying after the coarse solve from it:
-/// the coarse solve ended far from feasible with Ipopt unable to do better (farFromFeasible), or,
-/// mid-flight, at a limit kilometres from feasible (measured: the requested grid from the guess
-/// then diverges, tens of seconds lost to a plan that is not found).
+/// Whether the requested grid from the guess is not worth trying after a coarse solve from it that
+/// is no good start: one that ended far from feasible with Ipopt unable to do better
+/// (farFromFeasible), or any mid-flight (no continuation follows there; measured in the closed
+/// loop's replans, docs/RESULTS.md: the requested grid from the guess after such a coarse solve
+/// converged in none of 139 requests, 5-10 s lost each time).
 bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
-  return farFromFeasible(coarse) || (!fromGround(c) && coarse.solver.max_violation > kInfeasibleViolation);
+  return farFromFeasible(coarse) || !fromGround(c);
 }
 
 /// Wind continuation (a homotopy in the wind), for two requests whose start Ipopt cannot make
@@ -224,8 +225,11 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 /// The coarse problem is solved in `from` first, then in the blend (1 - lambda) from + lambda wind
 /// towards lambda = 1 (first step: half of it from the ground, all of it for a replan, which is the
 /// direct replan in the new wind), each solve from the last one's point and multipliers; a step
-/// that fails is halved, one that succeeds doubled. A step close enough to the last solution
-/// converges in a few dozen Newton iterations without Ipopt's restoration phase; one that needs
+/// that fails is halved (from the ground only: a replan's continuation that fails its one step
+/// fails, since in the closed loop's replans a halved step never led to a plan, 0 of 119, and
+/// cost 1-5 s each time; the replan is then made from the guess), one that succeeds doubled. A
+/// step close enough to the last solution converges in a few dozen Newton iterations without
+/// Ipopt's restoration phase; one that needs
 /// more than kContinuationRestoration restoration iterations in a row, kContinuationIterations
 /// in all or kContinuationSeconds is too long (a restoration iteration on the path rows costs
 /// ten normal ones). At most kContinuationSolves solves, steps no smaller than
@@ -284,9 +288,9 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
   if (interrupted(last) || !goodStart(last)) return out.last = std::move(last), std::move(out);
   out.reached = 0.0;
   double step = warm ? kReplanFirstStep : kContinuationFirstStep;
+  const double min_step = warm ? kReplanFirstStep : kContinuationMinStep;
   const auto t0 = Clock::now();
-  for (int solves = 1;
-       solves < kContinuationSolves && step >= kContinuationMinStep && secondsSince(t0) < kContinuationBudgetS;
+  for (int solves = 1; solves < kContinuationSolves && step >= min_step && secondsSince(t0) < kContinuationBudgetS;
        ++solves) {
     const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
@@ -549,11 +553,13 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     PlanContext c{model, optimizer, scenario, o, t0, res};
     std::unique_ptr<NlpSolver> solver = makeSolver(o.backend);
     WarmStart start;
+    bool guess_arrived = true;
     if (o.warm_start) {
       start = *o.warm_start;
     } else {
       const InitialGuess g = guidanceGuess(optimizer, scenario);
       start = startFrom(g.controls, g.flown);
+      guess_arrived = g.arrived;
     }
     const int spi = stepsPerInterval(o);
     // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
@@ -588,11 +594,14 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         std::optional<PhaseResult>& continued = cont.solved;
         if (continued) {
           coarse = std::move(continued);
-        } else if (continuationApplies(c) || (coarse && hopelessFromGuess(c, *coarse))) {
+        } else if (continuationApplies(c) || (coarse ? hopelessFromGuess(c, *coarse) : !fromGround(c))) {
           // Neither start made the coarse problem feasible (or, without a continuation, the
-          // coarse solve ended kilometres from feasible): the request may be infeasible (an
-          // airspace the jet must leave), and the requested grid from the guess would only cost
-          // more of the same (measured: tens of seconds to an iteration limit).
+          // coarse solve ended kilometres from feasible, or mid-flight was no good start, or
+          // mid-flight the guess was too long for a coarse grid): the request may be infeasible
+          // (an airspace the jet must leave), and the requested grid from the guess would only
+          // cost more of the same (measured: tens of seconds to an iteration limit; mid-flight
+          // with no coarse solve, it converged in none of 39 of the closed loop's replans, up to
+          // 23 s each).
           res.solver_status = coarse ? coarse->solver.status : SolverStatus::kNumericalFailure;
           std::ostringstream msg;
           msg << "no feasible point found: ";
@@ -600,8 +609,11 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
             msg << "from the guess, Ipopt could not meet the constraints (coarse solve "
                 << toString(coarse->solver.status) << ", " << coarse->solver.detail << ", scaled violation "
                 << coarse->solver.max_violation << ")";
-          else
+          else if (!guess_arrived)
             msg << "the guidance law's guess never reached the station";
+          else
+            msg << "the guidance law's guess takes " << start.controls.endTime() / 3600.0
+                << " h, too long a start for the coarse grid";
           if (continuationApplies(c))
             msg << ", nor by continuation from calm air ("
                 << (reached < 0.0
