@@ -114,6 +114,29 @@ TEST(Planner, SlsqpPlansCase1) {
   EXPECT_LT(r.final_time_s / 3600.0, 1.06 * 4.41);
 }
 
+// Many nodes on few steps (201 nodes on the default 1000 RK4 steps: 5 per interval, none fewer
+// to give): the coarse solve and the wind continuation run on a fifth of the nodes, and the
+// requested grid starts from that plan and its multipliers read by time. Case 2 plans, verified,
+// no slower an ascent than on the default 41 nodes (whose controls the finer grid can represent).
+TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
+  const PlanResult& c2 = planFor("case2");
+  ASSERT_TRUE(c2.success) << c2.message;
+  PlanOptions po = test::planOptions();
+  po.nodes = 201;
+  const PlanResult r = planAscent(test::modelFor(c2.scenario), c2.scenario, po);
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  ASSERT_FALSE(r.stages.empty());
+  EXPECT_EQ(r.stages.front().name, "coarse");
+  EXPECT_EQ(r.stages.front().nodes, 41);
+  const auto solve =
+      std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "solve"; });
+  ASSERT_NE(solve, r.stages.end());
+  EXPECT_EQ(solve->nodes, 201);
+  EXPECT_LE(r.final_time_s, c2.final_time_s);
+}
+
 // A mid-flight replan: half way along case 2's plan, warm-started from the plan shifted there,
 // it plans and verifies from that state.
 TEST(Planner, MidFlightReplanFromTheShiftedPlan) {

@@ -120,6 +120,20 @@ int coarseStepsPerInterval(const PlanOptions& o, double t_f, int spi) {
   return std::max({kCoarseMinSteps, spi / kCoarseDivisor, static_cast<int>(std::ceil(interval_s / kCoarseMaxStepS))});
 }
 
+/// Control nodes of the coarse first solve: the requested ones, unless the requested grid has no
+/// fewer steps per interval to give (kCoarseMinSteps already, e.g. 201 nodes on 1000 steps): then
+/// a kCoarseDivisor-th of its intervals, so that the coarse grid has about a kCoarseDivisor-th of
+/// the steps either way, but not fewer than kCoarseMinNodes (docs/RESULTS.md "Discretization":
+/// on fewer nodes case 2 converges to a slower ascent or not at all, no start for a finer grid).
+/// The requested grid then starts from the coarse plan's controls and its multipliers read by
+/// time (TimedMultipliers).
+constexpr int kCoarseMinNodes = 41;
+int coarseNodes(const PlanOptions& o, double t_f, int spi) {
+  if (coarseStepsPerInterval(o, t_f, spi) < spi) return o.nodes;
+  const int fewer = (o.nodes - 2) / kCoarseDivisor + 2;  // 1 + ceil((nodes - 1) / kCoarseDivisor)
+  return fewer >= kCoarseMinNodes ? fewer : o.nodes;
+}
+
 /// RK4 steps per control interval of the requested grid: at least min_total_steps in all.
 int stepsPerInterval(const PlanOptions& o) { return (o.min_total_steps + o.nodes - 2) / (o.nodes - 1); }
 
@@ -160,11 +174,19 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
-  if (earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints()) {
+  if (earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints() &&
+      earlier->nlp->nodes() == out.nlp->nodes()) {
     so.warm_start = true;
     so.warm_multipliers = out.nlp->mapMultipliers(*earlier->nlp, earlier->solver.constraint_multipliers);
     so.warm_lower_multipliers = earlier->solver.lower_bound_multipliers;
     so.warm_upper_multipliers = earlier->solver.upper_bound_multipliers;
+  } else if (earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints()) {
+    // A coarse phase on fewer nodes (coarseNodes): its multipliers as functions of time.
+    const SolverResult& e = earlier->solver;
+    so.warm_start = out.nlp->readMultipliers(
+        earlier->nlp->timedMultipliers(e.z, e.constraint_multipliers, e.lower_bound_multipliers,
+                                       e.upper_bound_multipliers),
+        start.controls.endTime(), so.warm_multipliers, so.warm_lower_multipliers, so.warm_upper_multipliers);
   } else if (!earlier && out.nlp->readMultipliers(start.multipliers, start.controls.endTime(), so.warm_multipliers,
                                                   so.warm_lower_multipliers, so.warm_upper_multipliers)) {
     so.warm_start = true;  // a replan: the previous plan's multipliers, shifted to the new start
@@ -568,9 +590,14 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     // plan was made in another wind, through a wind continuation on the coarse grid.
     std::optional<PhaseResult> coarse;
     if (o.backend == SolverBackend::kIpopt && !o.warm_start) {
-      const int spi_coarse = coarseStepsPerInterval(o, start.controls.endTime(), spi);
-      if (spi_coarse < spi) {  // else the guess is so long (it did not arrive) that no grid is coarser
-        coarse = solvePhase(c, *solver, "coarse", spi_coarse, start, nullptr,
+      // The coarse solve and the wind continuation on the coarse grid's nodes (coarseNodes).
+      PlanOptions coarse_options = o;
+      coarse_options.nodes = coarseNodes(o, start.controls.endTime(), spi);
+      PlanContext cc{model, optimizer, scenario, coarse_options, t0, res};
+      const int spi_coarse = coarseStepsPerInterval(coarse_options, start.controls.endTime(), spi);
+      // Else the guess is so long (it did not arrive) that no grid is coarser.
+      if (spi_coarse * (coarse_options.nodes - 1) < spi * (o.nodes - 1)) {
+        coarse = solvePhase(cc, *solver, "coarse", spi_coarse, start, nullptr,
                             {kMaxStageIterations, kCoarseRestoration, kCoarseSeconds});
         const SolverStatus s = coarse->solver.status;
         if (s == SolverStatus::kCancelled || (s == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) {
@@ -585,7 +612,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       if (!coarse || !goodStart(*coarse)) {
         Continuation cont;
         if (continuationApplies(c))
-          cont = windContinuation(c, *solver, spi, std::make_shared<CalmWind>(), std::nullopt);
+          cont = windContinuation(cc, *solver, spi, std::make_shared<CalmWind>(), std::nullopt);
         const double reached = cont.reached;
         if (cont.stopped != SolverStatus::kConverged) {
           res.solver_status = cont.stopped;
