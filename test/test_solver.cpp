@@ -156,6 +156,29 @@ TEST(Planner, MidFlightReplanFromTheShiftedPlan) {
   EXPECT_LE(r.final_time_s, c2.final_time_s - c2.trajectory.time_s[c2.trajectory.size() / 2] + 60.0);
 }
 
+// A replan from a plan whose heading has wound a full turn on (a plan that turned past north):
+// the request's initial heading arrives wrapped into [0, 2 pi) (validateScenario), and the warm
+// start still plans from it directly, on the plan's branch of the heading.
+TEST(Planner, AReplanFromAPlanThatTurnedAFullCircleStartsOnItsBranch) {
+  const PlanResult& c2 = planFor("case2");
+  ASSERT_TRUE(c2.success) << c2.message;
+  PlanResult wound = c2;
+  for (State& x : wound.trajectory.states) x(kHeading) += 2.0 * kPi;
+  const State from = wound.trajectory.states[wound.trajectory.size() / 2];
+  Scenario sc = c2.scenario;
+  sc.boundary.initial = from;
+  validateScenario(sc, test::defaultConfig());
+  ASSERT_LT(sc.boundary.initial(kHeading), 2.0 * kPi);  // wrapped, a turn away from the plan's
+  PlanOptions po = test::planOptions();
+  po.warm_start = shiftedWarmStart(wound, from);
+  ASSERT_TRUE(po.warm_start);
+  const PlanResult r = planAscent(test::modelFor(sc), sc, po);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_FALSE(r.stages.empty());
+  EXPECT_EQ(r.stages.front().name, "solve");  // the warm start itself, no failed warm_ stages
+  EXPECT_NEAR(r.trajectory.states.front()(kHeading), sc.boundary.initial(kHeading), 1e-9);
+}
+
 // A mid-flight replan in a wind the plan did not know (a new estimate: the jet 15 % stronger),
 // warm-started from the plan made in the forecast's jet: the plan's remainder is re-solved in its
 // own wind, then carried to the new one by the wind continuation; the plan verifies in the new wind.
@@ -192,8 +215,7 @@ TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
 // airship can no longer stay inside the airspace's eastern bound: they fail, and fail the short
 // way (a replanning controller waits for them): the continuation from the plan's wind takes its
 // one step and does not halve it (x1.6: the step fails), and from the guess the requested grid is
-// not tried after a coarse solve that is no good start (x1.3), nor when the guess is too long for
-// a coarse solve (x1.6: it never arrives).
+// not tried after a coarse solve that is no good start (x1.3).
 TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
   const PlanResult& c2 = planFor("case2");
   ASSERT_TRUE(c2.success) << c2.message;
@@ -221,11 +243,12 @@ TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
     for (const std::string& n : names)             // ... and not halved
       if (n.rfind("warm_wind_", 0) == 0) EXPECT_TRUE(n == "warm_wind_0" || n == "warm_wind_1") << all.str();
     // A coarse solve from the guess is a good start when converged or within the planner's
-    // near-feasible violation (0.1 scaled); else, or without one, no requested grid follows.
+    // near-feasible violation (0.1 scaled); else no requested grid follows.
     const auto coarse =
         std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "coarse"; });
-    const bool good = coarse != r.stages.end() && (coarse->status == "CONVERGED" || coarse->max_violation <= 0.1);
-    if (!good) EXPECT_FALSE(has("solve")) << all.str();
+    if (coarse != r.stages.end() && coarse->status != "CONVERGED" && coarse->max_violation > 0.1)
+      EXPECT_FALSE(has("solve")) << all.str();
+    if (scale == 1.3) EXPECT_NE(coarse, r.stages.end()) << all.str();  // the case this checks
     EXPECT_NE(r.message.find("from the guess after the warm start failed"), std::string::npos) << r.message;
   }
 }

@@ -79,6 +79,17 @@ WarmStart startFrom(ControlSchedule controls, Trajectory states) {
   return w;
 }
 
+/// A warm start's states put on the branch of the heading nearest `heading` (rad) at its start: a
+/// request's initial heading is wrapped into [0, 2 pi) (validateScenario) while a plan's heading
+/// winds on continuously, so a replan from a plan that has turned past north would otherwise start
+/// its first shooting segment a full turn away from the plan's nodes.
+void alignHeading(WarmStart& w, double heading) {
+  if (w.states.states.empty()) return;
+  const double turns = std::round((heading - w.states.states.front()(kHeading)) / (2.0 * kPi));
+  if (turns == 0.0) return;
+  for (State& x : w.states.states) x(kHeading) += 2.0 * kPi * turns;
+}
+
 /// What one phase returns: its outcome, the point it reached and the transcription it solved.
 struct PhaseResult {
   SolverResult solver;
@@ -174,13 +185,14 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
-  if (earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints() &&
-      earlier->nlp->nodes() == out.nlp->nodes()) {
+  const bool earlier_multipliers =
+      earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints();
+  if (earlier_multipliers && earlier->nlp->nodes() == out.nlp->nodes()) {
     so.warm_start = true;
     so.warm_multipliers = out.nlp->mapMultipliers(*earlier->nlp, earlier->solver.constraint_multipliers);
     so.warm_lower_multipliers = earlier->solver.lower_bound_multipliers;
     so.warm_upper_multipliers = earlier->solver.upper_bound_multipliers;
-  } else if (earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints()) {
+  } else if (earlier_multipliers) {
     // A coarse phase on fewer nodes (coarseNodes): its multipliers as functions of time.
     const SolverResult& e = earlier->solver;
     so.warm_start = out.nlp->readMultipliers(
@@ -230,8 +242,8 @@ bool continuationApplies(const PlanContext& c) {
 /// Whether the requested grid from the guess is not worth trying after a coarse solve from it that
 /// is no good start: one that ended far from feasible with Ipopt unable to do better
 /// (farFromFeasible), or any mid-flight (no continuation follows there; measured in the closed
-/// loop's replans, docs/RESULTS.md: the requested grid from the guess after such a coarse solve
-/// converged in none of 139 requests, 5-10 s lost each time).
+/// loop's replans, docs/BENCHMARKS.md "Diverging solves": the requested grid from the guess after
+/// such a coarse solve converged in none of 139 requests, 5-10 s lost each time).
 bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
   return farFromFeasible(coarse) || !fromGround(c);
 }
@@ -251,13 +263,12 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 /// fails, since in the closed loop's replans a halved step never led to a plan, 0 of 119, and
 /// cost 1-5 s each time; the replan is then made from the guess), one that succeeds doubled. A
 /// step close enough to the last solution converges in a few dozen Newton iterations without
-/// Ipopt's restoration phase; one that needs
-/// more than kContinuationRestoration restoration iterations in a row, kContinuationIterations
-/// in all or kContinuationSeconds is too long (a restoration iteration on the path rows costs
-/// ten normal ones). At most kContinuationSolves solves, steps no smaller than
-/// kContinuationMinStep, kContinuationBudgetS after the first. The grid is the coarse one on the
-/// start's t_f. Returns the coarse phase solved in the requested wind, or nothing with `reached`
-/// the largest lambda solved (-1: not even `from`).
+/// Ipopt's restoration phase; one that needs more than kContinuationRestoration restoration
+/// iterations in a row, kContinuationIterations in all or kContinuationSeconds is too long (a
+/// restoration iteration on the path rows costs ten normal ones). At most kContinuationSolves solves, steps no smaller
+/// than kContinuationMinStep, kContinuationBudgetS after the first. The grid is the coarse one on the start's t_f.
+/// Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest lambda solved (-1: not
+/// even `from`).
 constexpr int kContinuationSolves = 8;
 constexpr double kContinuationBudgetS = 20.0;  ///< s of wall time for all the steps after the first solve
 constexpr double kContinuationMinStep = 0.125;
@@ -578,6 +589,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     bool guess_arrived = true;
     if (o.warm_start) {
       start = *o.warm_start;
+      alignHeading(start, scenario.boundary.initial(kHeading));
     } else {
       const InitialGuess g = guidanceGuess(optimizer, scenario);
       start = startFrom(g.controls, g.flown);
@@ -621,14 +633,14 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         std::optional<PhaseResult>& continued = cont.solved;
         if (continued) {
           coarse = std::move(continued);
-        } else if (continuationApplies(c) || (coarse ? hopelessFromGuess(c, *coarse) : !fromGround(c))) {
+        } else if (continuationApplies(c) || (coarse && hopelessFromGuess(c, *coarse))) {
           // Neither start made the coarse problem feasible (or, without a continuation, the
-          // coarse solve ended kilometres from feasible, or mid-flight was no good start, or
-          // mid-flight the guess was too long for a coarse grid): the request may be infeasible
-          // (an airspace the jet must leave), and the requested grid from the guess would only
-          // cost more of the same (measured: tens of seconds to an iteration limit; mid-flight
-          // with no coarse solve, it converged in none of 39 of the closed loop's replans, up to
-          // 23 s each).
+          // coarse solve ended kilometres from feasible, or mid-flight was no good start): the
+          // request may be infeasible (an airspace the jet must leave), and the requested grid
+          // from the guess would only cost more of the same (measured: tens of seconds to an
+          // iteration limit). A guess too long for a coarse grid still goes to the requested grid
+          // (mid-flight it converged in none of 39 of the closed loop's replans, but in one of the
+          // three of `sweep --seed 2`'s station_jet_0, docs/BENCHMARKS.md "Diverging solves").
           res.solver_status = coarse ? coarse->solver.status : SolverStatus::kNumericalFailure;
           std::ostringstream msg;
           msg << "no feasible point found: ";

@@ -123,7 +123,7 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
   out.guess.final_time_s = times.back();
   out.guess.arrived = std::isfinite(best_d);
   // A miss costs as much time as flying it at 10 m/s; a heading miss as much as a turn.
-  out.score = times.back() + miss / 10.0 + heading_miss * 5000.0 + (std::isfinite(best_d) ? 0.0 : kMaxTime);
+  out.score = times.back() + miss / 10.0 + heading_miss * 5000.0 + (out.guess.arrived ? 0.0 : kMaxTime);
   return out;
 }
 
