@@ -215,7 +215,8 @@ TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
 // airship can no longer stay inside the airspace's eastern bound: they fail, and fail the short
 // way (a replanning controller waits for them): the continuation from the plan's wind takes its
 // one step and does not halve it (x1.6: the step fails), and from the guess the requested grid is
-// not tried after a coarse solve that is no good start (x1.3).
+// not tried after a coarse solve that is no good start (x1.3), nor when the guess is too long for
+// a coarse solve (x1.6: it never arrives).
 TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
   const PlanResult& c2 = planFor("case2");
   ASSERT_TRUE(c2.success) << c2.message;
@@ -243,12 +244,12 @@ TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
     for (const std::string& n : names)             // ... and not halved
       if (n.rfind("warm_wind_", 0) == 0) EXPECT_TRUE(n == "warm_wind_0" || n == "warm_wind_1") << all.str();
     // A coarse solve from the guess is a good start when converged or within the planner's
-    // near-feasible violation (0.1 scaled); else no requested grid follows.
+    // near-feasible violation (0.1 scaled); else, or without one, no requested grid follows.
     const auto coarse =
         std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "coarse"; });
-    if (coarse != r.stages.end() && coarse->status != "CONVERGED" && coarse->max_violation > 0.1)
+    if (coarse == r.stages.end() || (coarse->status != "CONVERGED" && coarse->max_violation > 0.1))
       EXPECT_FALSE(has("solve")) << all.str();
-    if (scale == 1.3) EXPECT_NE(coarse, r.stages.end()) << all.str();  // the case this checks
+    EXPECT_EQ(coarse != r.stages.end(), scale == 1.3) << all.str();  // the two cases this checks
     EXPECT_NE(r.message.find("from the guess after the warm start failed"), std::string::npos) << r.message;
   }
 }

@@ -70,6 +70,10 @@ constexpr int kCoarseRestoration = 25;
 /// (docs/BENCHMARKS.md); one that takes longer is crawling (inertia corrections far from
 /// feasible), and the wind continuation is the better start.
 constexpr double kCoarseSeconds = 8.0;
+/// The same mid-flight, where no wind continuation follows: there one that converged took at most
+/// 2 s (9 of 9 in the closed loop's replans, docs/BENCHMARKS.md "Diverging solves"), and the
+/// failures that ran to 8 s kept a replanning controller (and a lockstep clock) waiting.
+constexpr double kMidFlightCoarseSeconds = 4.0;
 
 /// A start of controls and the states flown under them, without multipliers, on the options' grid.
 WarmStart startFrom(ControlSchedule controls, Trajectory states) {
@@ -609,8 +613,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       const int spi_coarse = coarseStepsPerInterval(coarse_options, start.controls.endTime(), spi);
       // Else the guess is so long (it did not arrive) that no grid is coarser.
       if (spi_coarse * (coarse_options.nodes - 1) < spi * (o.nodes - 1)) {
-        coarse = solvePhase(cc, *solver, "coarse", spi_coarse, start, nullptr,
-                            {kMaxStageIterations, kCoarseRestoration, kCoarseSeconds});
+        coarse = solvePhase(
+            cc, *solver, "coarse", spi_coarse, start, nullptr,
+            {kMaxStageIterations, kCoarseRestoration, fromGround(c) ? kCoarseSeconds : kMidFlightCoarseSeconds});
         const SolverStatus s = coarse->solver.status;
         if (s == SolverStatus::kCancelled || (s == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) {
           res.solver_status = s;
@@ -633,14 +638,15 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         std::optional<PhaseResult>& continued = cont.solved;
         if (continued) {
           coarse = std::move(continued);
-        } else if (continuationApplies(c) || (coarse && hopelessFromGuess(c, *coarse))) {
+        } else if (continuationApplies(c) || (coarse ? hopelessFromGuess(c, *coarse) : !fromGround(c))) {
           // Neither start made the coarse problem feasible (or, without a continuation, the
-          // coarse solve ended kilometres from feasible, or mid-flight was no good start): the
-          // request may be infeasible (an airspace the jet must leave), and the requested grid
-          // from the guess would only cost more of the same (measured: tens of seconds to an
-          // iteration limit). A guess too long for a coarse grid still goes to the requested grid
-          // (mid-flight it converged in none of 39 of the closed loop's replans, but in one of the
-          // three of `sweep --seed 2`'s station_jet_0, docs/BENCHMARKS.md "Diverging solves").
+          // coarse solve ended kilometres from feasible, or mid-flight was no good start, or
+          // mid-flight the guess was too long for a coarse grid): the request may be infeasible
+          // (an airspace the jet must leave), and the requested grid from the guess would only
+          // cost more of the same (measured: tens of seconds to an iteration limit; mid-flight
+          // with no coarse solve, docs/BENCHMARKS.md "Diverging solves": it converged in none of
+          // 39 of the closed loop's replans, up to 23 s each, and in one of `sweep --seed 2`'s,
+          // whose warm start had failed only by a heading a turn off, alignHeading).
           res.solver_status = coarse ? coarse->solver.status : SolverStatus::kNumericalFailure;
           std::ostringstream msg;
           msg << "no feasible point found: ";
