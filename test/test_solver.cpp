@@ -308,6 +308,31 @@ TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
   EXPECT_TRUE(calm && full) << "planned without the continuation: the guess has improved, pick a harder station";
 }
 
+// A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose
+// coarse solve from the guess fails Ipopt's restoration with the exact Hessian: with no wind
+// continuation to follow, the coarse solve is tried again with the limited-memory Hessian, and the
+// request plans.
+TEST(Planner, ACalmAirStationWhoseCoarseSolveFailsPlansWithTheLimitedMemoryHessian) {
+  Scenario sc = test::scenarios().get("case2");
+  sc.wind = "none";
+  sc.eta = 1.0;
+  sc.boundary.target_altitude_m = 21610.944046480407;
+  sc.boundary.target_north_m = -10590.427107618976;
+  sc.boundary.target_east_m = 15701.118750990674;
+  sc.boundary.target_heading_rad = 2.14829397636468;
+  sc.boundary.initial(kHeading) = 2.3982474632438731;
+  validateScenario(sc, test::defaultConfig());
+  const PlanResult r = planAscent(test::modelFor(sc), sc, test::planOptions());
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  std::vector<std::string> names;
+  for (const StageReport& st : r.stages) names.push_back(st.name);
+  ASSERT_GE(names.size(), 3u);
+  EXPECT_EQ(names[0], "coarse");
+  EXPECT_EQ(names[1], "coarse_limited_memory") << "the first coarse solve planned: pick a harder station";
+}
+
 // Infeasible requests fail fast with a reason, never with success.
 TEST(Planner, AnEasternBoundOfFiveKilometresInTheJetStreamFailsFast) {
   Scenario sc = test::scenarios().get("case2");

@@ -621,6 +621,25 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
           res.solver_status = s;
           return finish(statusOf(s), std::string(toString(s)) + " in the coarse solve (" + coarse->solver.detail + ")");
         }
+        // From the ground where no wind continuation follows (calm air), a coarse solve from the
+        // guess that is no good start is tried once more with the limited-memory Hessian, whose
+        // positive-definite approximation steps more safely far from feasible (measured: `sweep
+        // --seed 2`'s station_calm_17, a restoration failure with the exact Hessian, converges;
+        // the requested grid then has the exact one again).
+        if (!goodStart(*coarse) && o.exact_hessian && fromGround(c) && !continuationApplies(c)) {
+          PlanOptions limited = coarse_options;
+          limited.exact_hessian = false;
+          PlanContext cl{model, optimizer, scenario, limited, t0, res};
+          PhaseResult again = solvePhase(cl, *solver, "coarse_limited_memory", spi_coarse, start, nullptr,
+                                         {kMaxStageIterations, kCoarseRestoration, kCoarseSeconds});
+          const SolverStatus sa = again.solver.status;
+          if (sa == SolverStatus::kCancelled || (sa == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) {
+            res.solver_status = sa;
+            return finish(statusOf(sa),
+                          std::string(toString(sa)) + " in the coarse solve (" + again.solver.detail + ")");
+          }
+          if (goodStart(again)) coarse = std::move(again);
+        }
       }
       // No coarse solve, or Ipopt could not make it feasible (local infeasibility, its
       // restoration phase failing far from feasible, a limit far from feasible): from this guess
