@@ -606,6 +606,16 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     // plan was made in another wind, through a wind continuation on the coarse grid.
     std::optional<PhaseResult> coarse;
     if (o.backend == SolverBackend::kIpopt && !o.warm_start) {
+      // A coarse solve ended by the plan's deadline or a cancellation ends the plan.
+      const auto stoppedPlan = [&](const PhaseResult& p) {
+        const SolverStatus st = p.solver.status;
+        return st == SolverStatus::kCancelled || (st == SolverStatus::kTimeLimit && c.remaining() <= 0.1);
+      };
+      const auto stop = [&](const PhaseResult& p) {
+        res.solver_status = p.solver.status;
+        return finish(statusOf(p.solver.status),
+                      std::string(toString(p.solver.status)) + " in the coarse solve (" + p.solver.detail + ")");
+      };
       // The coarse solve and the wind continuation on the coarse grid's nodes (coarseNodes).
       PlanOptions coarse_options = o;
       coarse_options.nodes = coarseNodes(o, start.controls.endTime(), spi);
@@ -616,11 +626,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         coarse = solvePhase(
             cc, *solver, "coarse", spi_coarse, start, nullptr,
             {kMaxStageIterations, kCoarseRestoration, fromGround(c) ? kCoarseSeconds : kMidFlightCoarseSeconds});
-        const SolverStatus s = coarse->solver.status;
-        if (s == SolverStatus::kCancelled || (s == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) {
-          res.solver_status = s;
-          return finish(statusOf(s), std::string(toString(s)) + " in the coarse solve (" + coarse->solver.detail + ")");
-        }
+        if (stoppedPlan(*coarse)) return stop(*coarse);
         // From the ground where no wind continuation follows (calm air), a coarse solve from the
         // guess that is no good start is tried once more with the limited-memory Hessian, whose
         // positive-definite approximation steps more safely far from feasible (measured: `sweep
@@ -632,12 +638,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
           PlanContext cl{model, optimizer, scenario, limited, t0, res};
           PhaseResult again = solvePhase(cl, *solver, "coarse_limited_memory", spi_coarse, start, nullptr,
                                          {kMaxStageIterations, kCoarseRestoration, kCoarseSeconds});
-          const SolverStatus sa = again.solver.status;
-          if (sa == SolverStatus::kCancelled || (sa == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) {
-            res.solver_status = sa;
-            return finish(statusOf(sa),
-                          std::string(toString(sa)) + " in the coarse solve (" + again.solver.detail + ")");
-          }
+          if (stoppedPlan(again)) return stop(again);
           if (goodStart(again)) coarse = std::move(again);
         }
       }
