@@ -284,6 +284,14 @@ TEST(Angles, WrapIntoZeroToTwoPi) {
   EXPECT_NEAR(wrapToTwoPi(1e5 * 2 * kPi + 0.5), 0.5, 1e-9);
 }
 
+TEST(Angles, BranchShiftPutsAnAngleWithinPiOfTheReference) {
+  EXPECT_EQ(branchShift(1.0, 1.2), 0.0);
+  EXPECT_NEAR(branchShift(0.3, 0.3 + 2 * kPi), -2 * kPi, 1e-15);         // a plan that turned past north
+  EXPECT_NEAR(branchShift(6.0, -0.2), 2 * kPi, 1e-15);                   // the other way
+  EXPECT_NEAR(branchShift(0.1, 0.1 - 3 * 2 * kPi), 3 * 2 * kPi, 1e-13);  // three turns
+  for (double a : {-20.0, -3.0, 0.0, 2.5, 9.0, 40.0}) EXPECT_LE(std::abs(a + branchShift(1.5, a) - 1.5), kPi + 1e-12);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Density altitude, the sounding atmosphere and the launch site.
 

@@ -11,4 +11,8 @@ constexpr double kMaxInputAngleRad = 1.0e6;
 /// The angle wrapped into [0, 2 pi) (headings are measured from north toward east).
 double wrapToTwoPi(double angle_rad);
 
+/// The whole turns (a multiple of 2 pi, rad) that put `angle_rad` on the branch nearest
+/// `reference_rad`: angle + branchShift(reference, angle) is within pi of the reference.
+double branchShift(double reference_rad, double angle_rad);
+
 }  // namespace ascent_planner

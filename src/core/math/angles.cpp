@@ -12,4 +12,8 @@ double wrapToTwoPi(double angle_rad) {
   return a >= 2.0 * kPi ? 0.0 : a;  // fmod of a tiny negative angle plus 2 pi can round up to 2 pi
 }
 
+double branchShift(double reference_rad, double angle_rad) {
+  return 2.0 * kPi * std::round((reference_rad - angle_rad) / (2.0 * kPi));
+}
+
 }  // namespace ascent_planner

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "ascent_planner/environment/scaled_wind.h"
+#include "ascent_planner/math/angles.h"
 #include "ascent_planner/nlp/feasibility_polish.h"
 #include "ascent_planner/nlp/optimality_check.h"
 #include "ascent_planner/planner/initial_guess.h"
@@ -85,13 +86,14 @@ WarmStart startFrom(ControlSchedule controls, Trajectory states) {
 
 /// A warm start's states put on the branch of the heading nearest `heading` (rad) at its start: a
 /// request's initial heading is wrapped into [0, 2 pi) (validateScenario) while a plan's heading
-/// winds on continuously, so a replan from a plan that has turned past north would otherwise start
-/// its first shooting segment a full turn away from the plan's nodes.
+/// winds on continuously, and shiftedWarmStart follows the branch of the state it was given (a
+/// caller's, e.g. the plan's own), so a replan from a plan that has turned past north would
+/// otherwise start its first shooting segment a full turn away from the plan's nodes.
 void alignHeading(WarmStart& w, double heading) {
   if (w.states.states.empty()) return;
-  const double turns = std::round((heading - w.states.states.front()(kHeading)) / (2.0 * kPi));
-  if (turns == 0.0) return;
-  for (State& x : w.states.states) x(kHeading) += 2.0 * kPi * turns;
+  const double shift = branchShift(heading, w.states.states.front()(kHeading));
+  if (shift == 0.0) return;
+  for (State& x : w.states.states) x(kHeading) += shift;
 }
 
 /// What one phase returns: its outcome, the point it reached and the transcription it solved.
@@ -849,7 +851,7 @@ std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const Stat
   w.nodes = keep_mesh && left >= 3 ? left : 0;
   // The plan's heading is continuous (a helix turns it past 2 pi); the request's may be on another
   // branch (validateScenario wraps it to [0, 2 pi)): the remainder moves onto the branch of `from`.
-  const double branch = 2.0 * kPi * std::round((from(kHeading) - tr.states[best](kHeading)) / (2.0 * kPi));
+  const double branch = branchShift(from(kHeading), tr.states[best](kHeading));
   for (std::size_t k = best; k < tr.size(); ++k) {
     w.states.time_s.push_back(tr.time_s[k] - ts);
     State x = tr.states[k];
