@@ -242,6 +242,21 @@ TEST(PathConstraints, TheCeilingIsAboveSeaLevelAndTheNamesAreTheVerifiers) {
   EXPECT_EQ(v.worst_constraint, "altitude_max");
 }
 
+// The verifier's one-line summary names what failed, its parts separated by one "; ".
+TEST(Verifier, TheSummaryNamesWhatFailed) {
+  VerificationReport r;
+  r.terminal_position_error_m = 0.27, r.terminal_ok = false, r.path_ok = true;
+  EXPECT_EQ(r.summary().rfind("verification failed: terminal errors 0.27 m horizontal", 0), 0u) << r.summary();
+  EXPECT_EQ(r.summary().back(), 'g') << r.summary();  // "... deg heading", nothing dangling
+  r.path_ok = false, r.worst_constraint = "east_max", r.max_violation = 12.5, r.worst_time_s = 100.0;
+  EXPECT_NE(r.summary().find("deg heading; constraint east_max violated by 12.5 at t = 100 s"), std::string::npos)
+      << r.summary();
+  r.terminal_ok = true;
+  EXPECT_EQ(r.summary(), "verification failed: constraint east_max violated by 12.5 at t = 100 s");
+  r.path_ok = true;
+  EXPECT_EQ(r.summary().rfind("verified: terminal errors", 0), 0u) << r.summary();
+}
+
 /// min (z0 - 1)^2 + (z1 - 2)^2 s.t. z0 + z1 = 2, z0 - z1 <= 1, z in [-5, 5]^2: the solution is
 /// (0.5, 1.5) with the equality active and the inequality not.
 struct Toy : NlpProblem {
@@ -279,6 +294,30 @@ struct Toy : NlpProblem {
     v = Eigen::Vector2d(2 * sigma, 2 * sigma);
   }
 };
+
+// The Jacobian as a row-major matrix from a pattern declared in any order: entries land at their
+// coordinates, a coordinate declared twice is summed, a row with no entries stays empty.
+TEST(NlpProblem, TheJacobianMatrixSumsDuplicatesAndKeepsEmptyRows) {
+  struct Scrambled : Toy {
+    Scrambled() {
+      pat = SparsityPattern();
+      pat.add(3, 1), pat.add(0, 2), pat.add(0, 0), pat.add(3, 0), pat.add(0, 2), pat.add(1, 1);
+    }
+    int numConstraints() const override { return 4; }
+    int numVariables() const override { return 3; }
+  } p;
+  NlpData d = p.createData();
+  d.jacobian << 1.0, 2.0, 3.0, 4.0, 5.0, 6.0;
+  const SparseMatrixRM J = jacobianMatrix(p, d);
+  ASSERT_TRUE(J.isCompressed());
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(4, 3);
+  expected(3, 1) = 1.0, expected(0, 2) = 2.0 + 5.0, expected(0, 0) = 3.0, expected(3, 0) = 4.0, expected(1, 1) = 6.0;
+  EXPECT_EQ(Eigen::MatrixXd(J), expected);
+  EXPECT_EQ(J.nonZeros(), 5);
+  for (int i = 0; i < J.outerSize(); ++i)  // columns ascending within each row
+    for (int k = J.outerIndexPtr()[i] + 1; k < J.outerIndexPtr()[i + 1]; ++k)
+      EXPECT_LT(J.innerIndexPtr()[k - 1], J.innerIndexPtr()[k]);
+}
 
 TEST(Backends, BothSolveAKnownProblemAndIpoptReturnsItsMultipliers) {
   for (SolverBackend b : {SolverBackend::kIpopt, SolverBackend::kSlsqp}) {

@@ -156,6 +156,30 @@ TEST(Planner, MidFlightReplanFromTheShiftedPlan) {
   EXPECT_LE(r.final_time_s, c2.final_time_s - c2.trajectory.time_s[c2.trajectory.size() / 2] + 60.0);
 }
 
+// A replan repeats itself, to the last bit, whatever the process solved before it (a node's replan
+// in its third hour is the replan planned alone): MUMPS' SCOTCH ordering starts every solve from
+// the same random state.
+TEST(Planner, AReplanIsTheSameWhateverTheProcessSolvedBefore) {
+  const PlanResult& c2 = planFor("case2");
+  ASSERT_TRUE(c2.success) << c2.message;
+  const auto replan = [&c2](std::size_t at) {
+    const State from = c2.trajectory.states[at];
+    Scenario sc = c2.scenario;
+    sc.boundary.initial = from;
+    PlanOptions po = test::planOptions();
+    po.warm_start = shiftedWarmStart(c2, from);
+    return planAscent(test::modelFor(sc), sc, po);
+  };
+  const std::size_t half = c2.trajectory.size() / 2;
+  const PlanResult first = replan(half);
+  ASSERT_TRUE(first.success) << first.message;
+  ASSERT_TRUE(replan(half / 2).success);
+  const PlanResult again = replan(half);
+  ASSERT_TRUE(again.success) << again.message;
+  EXPECT_EQ(again.iterations, first.iterations);
+  EXPECT_EQ(again.final_time_s, first.final_time_s);
+}
+
 // A replan from a plan whose heading has wound a full turn on (a plan that turned past north):
 // the request's initial heading arrives wrapped into [0, 2 pi) (validateScenario), and the warm
 // start still plans from it directly, on the plan's branch of the heading.

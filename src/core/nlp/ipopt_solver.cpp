@@ -14,6 +14,13 @@
 #include <sstream>
 #include <string>
 
+// SCOTCH, the nested-dissection ordering inside MUMPS, draws from one random state per process:
+// unreset, the ordering of a solve (and with it the fill and the pivots of every factorization)
+// depends on the solves the process ran before, so that a replan in the node's third hour did not
+// repeat the same request planned alone. Declared weak: SCOTCH comes in as MUMPS' dependency, and
+// a MUMPS built without it has nothing to reset.
+extern "C" void SCOTCH_randomReset(void) __attribute__((weak));
+
 namespace ascent_planner {
 
 namespace {
@@ -306,6 +313,12 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   // factorization (measured: a tenth of the solve); MUMPS' own default suffices, and Ipopt
   // enlarges it when a factorization needs more.
   app->Options()->SetIntegerValue("mumps_mem_percent", 20);
+  // MUMPS' fill-reducing ordering of a warm start: SCOTCH (3). MUMPS' automatic choice takes AMF
+  // for KKT systems under ~10^4 rows (a replan, a continuation step), whose factorizations took
+  // 6-10x the flops of SCOTCH's near the solution; a cold solve keeps the automatic choice, its
+  // 1.3x did not pay for the slower first iterations far from feasible (docs/BENCHMARKS.md "MUMPS'
+  // ordering").
+  if (options.warm_start) app->Options()->SetIntegerValue("mumps_pivot_order", 3);
   if (options.pivot_tolerance > 0.0 && !app->Options()->SetNumericValue("mumps_pivtol", options.pivot_tolerance)) {
     SolverResult r;
     r.z = z0;
@@ -333,6 +346,7 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     r.detail = "Ipopt failed to initialize";
     return r;
   }
+  if (SCOTCH_randomReset) SCOTCH_randomReset();  // every solve's ordering as if it were the first
   try {
     app->OptimizeTNLP(nlp);
   } catch (const std::exception& e) {

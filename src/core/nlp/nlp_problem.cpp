@@ -31,12 +31,38 @@ double maxViolation(const NlpProblem& p, const NlpData& d) {
 }
 
 SparseMatrixRM jacobianMatrix(const NlpProblem& p, const NlpData& d) {
+  // Written straight into compressed row storage (a counting sort of the pattern by row, each
+  // row's few entries sorted by column): Eigen's setFromTriplets goes through a column-major copy,
+  // which on a refinement's grid (~10^6 entries) cost more than the Gauss-Newton step it serves.
   const SparsityPattern& pat = p.jacobianPattern();
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(pat.nnz());
-  for (int k = 0; k < pat.nnz(); ++k) t.emplace_back(pat.rows[k], pat.cols[k], d.jacobian(k));
-  SparseMatrixRM J(p.numConstraints(), p.numVariables());
-  J.setFromTriplets(t.begin(), t.end());
+  const int m = p.numConstraints(), nnz = pat.nnz();
+  std::vector<int> start(m + 1, 0);
+  for (int r : pat.rows) ++start[r + 1];
+  for (int i = 0; i < m; ++i) start[i + 1] += start[i];
+  std::vector<int> order(nnz), next(start.begin(), start.end() - 1);
+  for (int k = 0; k < nnz; ++k) order[next[pat.rows[k]]++] = k;
+  SparseMatrixRM J(m, p.numVariables());
+  J.resizeNonZeros(nnz);
+  int* outer = J.outerIndexPtr();
+  int* inner = J.innerIndexPtr();
+  double* value = J.valuePtr();
+  int out = 0;
+  for (int i = 0; i < m; ++i) {
+    outer[i] = out;
+    const auto first = order.begin() + start[i], last = order.begin() + start[i + 1];
+    std::sort(first, last, [&pat](int a, int b) { return pat.cols[a] < pat.cols[b]; });
+    for (auto it = first; it != last; ++it) {
+      const int col = pat.cols[*it];
+      if (out > outer[i] && inner[out - 1] == col) {  // a duplicate coordinate: summed
+        value[out - 1] += d.jacobian(*it);
+      } else {
+        inner[out] = col;
+        value[out++] = d.jacobian(*it);
+      }
+    }
+  }
+  outer[m] = out;
+  J.data().resize(out);
   return J;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <iomanip>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -463,6 +464,30 @@ std::string boundConstraints(const PlanContext& c, const Trajectory& flown) {
   return held.empty() ? "none" : out.str() + " of " + std::to_string(flown.size());
 }
 
+/// The path constraints `flown` breaks beyond the verifier's tolerance, each by its largest
+/// violation in the constraint's unit (as the verifier reports them), worst first: e.g.
+/// "east_max by 1.8e+05"; empty if none.
+std::string brokenConstraints(const PlanContext& c, const Trajectory& flown) {
+  const PathConstraintSet set(c.scenario, c.model);
+  std::vector<std::pair<std::string, double>> worst;
+  for (const PathConstraint& pc : set.constraints())
+    for (std::size_t k = 0; k < flown.size(); ++k) {
+      const char* name = nullptr;
+      const double v = violation(pc, set.evaluate(pc, flown.states[k], flown.controls[k], false).value, &name);
+      if (!(v > c.options.tolerances.path)) continue;
+      const auto it = std::find_if(worst.begin(), worst.end(), [name](const auto& w) { return w.first == name; });
+      if (it == worst.end())
+        worst.emplace_back(name, v);
+      else
+        it->second = std::max(it->second, v);
+    }
+  std::stable_sort(worst.begin(), worst.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::ostringstream out;
+  out << std::setprecision(3);
+  for (const auto& [name, v] : worst) out << (out.tellp() > 0 ? ", " : "") << name << " by " << v;
+  return out.str();
+}
+
 PlanStatus statusOf(SolverStatus s) {
   switch (s) {
     case SolverStatus::kConverged:
@@ -688,6 +713,10 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
                         : "solved up to " + std::to_string(static_cast<int>(100.0 * reached)) + " % of the wind")
                 << ")";
           msg << "; the request may be infeasible";
+          // What the guess's flight breaks names the airspace a request asks too much of even when
+          // the solves diverged far from it (their last iterates hold other bounds).
+          const std::string broken = brokenConstraints(c, start.states);
+          if (!broken.empty()) msg << " (the guidance law's flight breaks " << broken << ")";
           if (coarse) {
             const MultipleShooting& nc = *coarse->nlp;
             msg << " (constraints held at their bounds: " << boundConstraints(c, nc.trajectory(coarse->solver.z))

@@ -21,10 +21,10 @@ std::string VerificationReport::summary() const {
   os << "verification failed:";
   if (!terminal_ok)
     os << " terminal errors " << terminal_position_error_m << " m horizontal, " << terminal_altitude_error_m
-       << " m altitude, " << terminal_gamma_error_deg << " deg gamma, " << terminal_heading_error_deg
-       << " deg heading;";
+       << " m altitude, " << terminal_gamma_error_deg << " deg gamma, " << terminal_heading_error_deg << " deg heading";
   if (!path_ok)
-    os << " constraint " << worst_constraint << " violated by " << max_violation << " at t = " << worst_time_s << " s";
+    os << (terminal_ok ? "" : ";") << " constraint " << worst_constraint << " violated by " << max_violation
+       << " at t = " << worst_time_s << " s";
   return os.str();
 }
 
