@@ -242,6 +242,17 @@ TEST(PathConstraints, TheCeilingIsAboveSeaLevelAndTheNamesAreTheVerifiers) {
   EXPECT_EQ(v.worst_constraint, "altitude_max");
 }
 
+// Where a plan's time went, one line for the node's log and the CLI's progress: each stage in order.
+TEST(Planner, TheStagesSummaryListsEachStageInOrder) {
+  EXPECT_EQ(stagesSummary({}), "");
+  StageReport coarse, refine;
+  coarse.name = "coarse", coarse.status = "CONVERGED", coarse.iterations = 50, coarse.solve_time_s = 0.5;
+  coarse.max_violation = 1e-7;
+  refine.name = "refine", refine.status = "REFINED", refine.iterations = 3, refine.solve_time_s = 0.25;
+  EXPECT_EQ(stagesSummary({coarse, refine}),
+            "coarse CONVERGED 50 it 0.5 s, violation 1e-07; refine REFINED 3 it 0.25 s, violation 0");
+}
+
 // The verifier's one-line summary names what failed, its parts separated by one "; ".
 TEST(Verifier, TheSummaryNamesWhatFailed) {
   VerificationReport r;
@@ -317,6 +328,11 @@ TEST(NlpProblem, TheJacobianMatrixSumsDuplicatesAndKeepsEmptyRows) {
   for (int i = 0; i < J.outerSize(); ++i)  // columns ascending within each row
     for (int k = J.outerIndexPtr()[i] + 1; k < J.outerIndexPtr()[i + 1]; ++k)
       EXPECT_LT(J.innerIndexPtr()[k - 1], J.innerIndexPtr()[k]);
+  // An assembler filled again holds the new values only.
+  JacobianAssembler a(p);
+  EXPECT_EQ(Eigen::MatrixXd(a.fill(d)), expected);
+  d.jacobian *= -2.0;
+  EXPECT_EQ(Eigen::MatrixXd(a.fill(d)), -2.0 * expected);
 }
 
 TEST(Backends, BothSolveAKnownProblemAndIpoptReturnsItsMultipliers) {

@@ -295,7 +295,7 @@ int runWind(const CommonOptions& o, double step_m, std::optional<double> site) {
 /// three quarters along it, on the plan and displaced (500 m north, 50 m lower: a tracking error
 /// under the controller's replan thresholds), each warm-started from the plan (shiftedWarmStart).
 void printReplans(const PlannerConfig& config, const PlanOptions& options,
-                  const std::vector<std::pair<std::string, PlanResult>>& plans) {
+                  const std::vector<std::pair<std::string, PlanResult>>& plans, bool quiet) {
   const SolverBackend backend = options.backend;
   std::printf(
       "\n| case | solver | from | verified | nodes | iterations | t_f (h) | remaining of the plan (h) | wall (s) |\n"
@@ -322,6 +322,9 @@ void printReplans(const PlannerConfig& config, const PlanOptions& options,
         std::printf("| %s | %s | %s | %s | %d | %d | %.3f | %.3f | %.3f |\n", name.c_str(), toString(backend), where,
                     r.success ? "yes" : toString(r.status), r.nodes, r.iterations, r.final_time_s / 3600.0,
                     (plan.final_time_s - plan.trajectory.time_s[k]) / 3600.0, r.solve_time_s);
+        if (!quiet)
+          std::cerr << "[bench] " << name << " replan from " << where << ": " << r.solve_time_s << " s, "
+                    << toString(r.status) << " (" << stagesSummary(r.stages) << ")\n";
       }
   }
   std::sort(times.begin(), times.end());
@@ -359,7 +362,7 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat, bool rep
         row.times.push_back(row.r.solve_time_s);
         if (!s.quiet)
           std::cerr << "[bench] " << name << " " << toString(b) << " run " << k + 1 << ": " << row.r.solve_time_s
-                    << " s, " << toString(row.r.status) << "\n";
+                    << " s, " << toString(row.r.status) << " (" << stagesSummary(row.r.stages) << ")\n";
       }
       if (std::string(name) == "case2" && row.r.success) case2_energy[b] = row.r.energy;
       rows.push_back(std::move(row));
@@ -391,7 +394,7 @@ int runBench(const CommonOptions& o, const SolveOptions& s, int repeat, bool rep
         if (row.backend == b && row.r.success) plans.emplace_back(row.name, row.r);
       SolveOptions quiet = s;
       quiet.quiet = true;
-      printReplans(config, planOptions(quiet, b), plans);
+      printReplans(config, planOptions(quiet, b), plans, s.quiet);
     }
   return 0;
 }

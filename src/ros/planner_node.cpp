@@ -319,11 +319,7 @@ PlannerNode::Outcome PlannerNode::solve(const Job& job, const Progress& progress
   ROS_INFO_STREAM_NAMED("plan", "plan_ascent: " << ros_conversions::statusName(ros_conversions::planStatus(r)) << " ("
                                                 << toString(r.solver_status) << ") t_f = " << r.final_time_s / 3600.0
                                                 << " h in " << r.solve_time_s << " s: " << r.message);
-  std::ostringstream stages;  // where the time went, stage by stage
-  for (const StageReport& s : r.stages)
-    stages << (stages.tellp() > 0 ? "; " : "") << s.name << " " << s.status << " " << s.iterations << " it "
-           << s.solve_time_s << " s, violation " << s.max_violation;
-  ROS_INFO_STREAM_NAMED("plan", "plan_ascent: stages: " << stages.str());
+  ROS_INFO_STREAM_NAMED("plan", "plan_ascent: stages: " << stagesSummary(r.stages));
   return o;
 }
 

@@ -69,7 +69,21 @@ class NlpProblem {
 
 /// Largest violation of the constraint bounds, max_i max(c_l,i - c_i, c_i - c_u,i, 0).
 double maxViolation(const NlpProblem& problem, const NlpData& data);
-/// The Jacobian values of `data` as a sparse matrix (duplicate coordinates are summed).
+/// The Jacobian as a row-major sparse matrix, its compressed structure built once from the
+/// problem's pattern (which never changes): fill() only scatters an evaluation's values into it,
+/// duplicate coordinates summed. For a caller that needs the matrix at many points of one problem
+/// (the feasibility polish on a refinement's ~10^6 entries).
+class JacobianAssembler {
+ public:
+  explicit JacobianAssembler(const NlpProblem& problem);
+  /// The Jacobian values of `data` (an evaluation of the problem with derivatives).
+  const SparseMatrixRM& fill(const NlpData& data);
+
+ private:
+  SparseMatrixRM J_;
+  std::vector<int> slot_;  ///< pattern entry k -> its index in J_'s values
+};
+/// The Jacobian values of `data` as a sparse matrix, once (JacobianAssembler(problem).fill(data)).
 SparseMatrixRM jacobianMatrix(const NlpProblem& problem, const NlpData& data);
 
 }  // namespace ascent_planner

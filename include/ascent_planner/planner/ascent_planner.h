@@ -95,6 +95,10 @@ struct StageReport {
   double solve_time_s = 0.0;
 };
 
+/// Where a plan's time went, one line: "solve CONVERGED 17 it 0.59 s, violation 1e-09; refine ..."
+/// (the node's log and the CLI's progress).
+std::string stagesSummary(const std::vector<StageReport>& stages);
+
 struct PlanResult {
   bool success = false;  ///< converged AND verified
   PlanStatus status = PlanStatus::kNotConverged;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -58,11 +59,16 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
   };
   r.z = z0.cwiseMax(zl).cwiseMin(zu);
   NlpData d = p.createData(), trial = p.createData();
-  p.evaluate(r.z, true, d);
+  // Points are tried on their values alone; the Jacobian, the costly part on a refinement's grid,
+  // only at a point another step starts from (not at the last, nor at rejected trials).
+  p.evaluate(r.z, false, d);
   r.initial_violation = r.final_violation = violation(d);
-  std::set<int> pinned_groups;  // groups whose worst row an earlier iteration pinned
+  std::set<int> pinned_groups;                 // groups whose worst row an earlier iteration pinned
+  std::optional<JacobianAssembler> assembler;  // built at the first step that needs it
   for (r.iterations = 0; r.iterations < max_it && r.final_violation > tol; ++r.iterations) {
-    const SparseMatrixRM J = jacobianMatrix(p, d);
+    p.evaluate(r.z, true, d);
+    if (!assembler) assembler.emplace(p);
+    const SparseMatrixRM& J = assembler->fill(d);
     std::vector<int> rows;
     Eigen::VectorXd target(m);
     std::map<int, int> worst_of_group;  // group -> its most violated row
@@ -117,7 +123,7 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
     for (double step = 1.0; step > 1e-3; step *= 0.5) {
       const Eigen::VectorXd zt = (r.z + step * dz).cwiseMax(zl).cwiseMin(zu);
       try {
-        p.evaluate(zt, true, trial);
+        p.evaluate(zt, false, trial);
       } catch (const std::exception&) {
         continue;
       }

@@ -30,10 +30,10 @@ double maxViolation(const NlpProblem& p, const NlpData& d) {
   return v;
 }
 
-SparseMatrixRM jacobianMatrix(const NlpProblem& p, const NlpData& d) {
-  // Written straight into compressed row storage (a counting sort of the pattern by row, each
-  // row's few entries sorted by column): Eigen's setFromTriplets goes through a column-major copy,
-  // which on a refinement's grid (~10^6 entries) cost more than the Gauss-Newton step it serves.
+JacobianAssembler::JacobianAssembler(const NlpProblem& p) {
+  // Compressed row storage straight from the pattern (a counting sort by row, each row's few
+  // entries sorted by column): Eigen's setFromTriplets goes through a column-major copy, which on
+  // a refinement's grid cost more than the Gauss-Newton step it served.
   const SparsityPattern& pat = p.jacobianPattern();
   const int m = p.numConstraints(), nnz = pat.nnz();
   std::vector<int> start(m + 1, 0);
@@ -41,11 +41,11 @@ SparseMatrixRM jacobianMatrix(const NlpProblem& p, const NlpData& d) {
   for (int i = 0; i < m; ++i) start[i + 1] += start[i];
   std::vector<int> order(nnz), next(start.begin(), start.end() - 1);
   for (int k = 0; k < nnz; ++k) order[next[pat.rows[k]]++] = k;
-  SparseMatrixRM J(m, p.numVariables());
-  J.resizeNonZeros(nnz);
-  int* outer = J.outerIndexPtr();
-  int* inner = J.innerIndexPtr();
-  double* value = J.valuePtr();
+  J_.resize(m, p.numVariables());
+  J_.resizeNonZeros(nnz);
+  slot_.assign(nnz, 0);
+  int* outer = J_.outerIndexPtr();
+  int* inner = J_.innerIndexPtr();
   int out = 0;
   for (int i = 0; i < m; ++i) {
     outer[i] = out;
@@ -53,17 +53,21 @@ SparseMatrixRM jacobianMatrix(const NlpProblem& p, const NlpData& d) {
     std::sort(first, last, [&pat](int a, int b) { return pat.cols[a] < pat.cols[b]; });
     for (auto it = first; it != last; ++it) {
       const int col = pat.cols[*it];
-      if (out > outer[i] && inner[out - 1] == col) {  // a duplicate coordinate: summed
-        value[out - 1] += d.jacobian(*it);
-      } else {
-        inner[out] = col;
-        value[out++] = d.jacobian(*it);
-      }
+      if (!(out > outer[i] && inner[out - 1] == col)) inner[out++] = col;  // a duplicate shares its slot
+      slot_[*it] = out - 1;
     }
   }
   outer[m] = out;
-  J.data().resize(out);
-  return J;
+  J_.data().resize(out);
 }
+
+const SparseMatrixRM& JacobianAssembler::fill(const NlpData& d) {
+  double* value = J_.valuePtr();
+  std::fill(value, value + J_.nonZeros(), 0.0);
+  for (std::size_t k = 0; k < slot_.size(); ++k) value[slot_[k]] += d.jacobian(static_cast<Eigen::Index>(k));
+  return J_;
+}
+
+SparseMatrixRM jacobianMatrix(const NlpProblem& p, const NlpData& d) { return JacobianAssembler(p).fill(d); }
 
 }  // namespace ascent_planner

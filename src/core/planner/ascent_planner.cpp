@@ -522,6 +522,14 @@ void recordPlan(PlanContext& c, const MultipleShooting& nlp, const Eigen::Vector
 
 }  // namespace
 
+std::string stagesSummary(const std::vector<StageReport>& stages) {
+  std::ostringstream out;
+  for (const StageReport& s : stages)
+    out << (out.tellp() > 0 ? "; " : "") << s.name << " " << s.status << " " << s.iterations << " it " << s.solve_time_s
+        << " s, violation " << s.max_violation;
+  return out.str();
+}
+
 const char* toString(PlanStatus s) {
   switch (s) {
     case PlanStatus::kSuccess:
