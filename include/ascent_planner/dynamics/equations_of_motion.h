@@ -7,10 +7,27 @@
 #include <cmath>
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
 
 #include "ascent_planner/math/polynomial.h"
 
 namespace ascent_planner {
+
+/// sin and cos of one angle, from one call of the math library: the equations below take each of
+/// their four angles' pair once (written naively, 15 pairs per evaluation, each one libm call).
+template <typename S>
+struct SinCos {
+  S sin, cos;
+};
+inline SinCos<double> sinCos(double x) { return {std::sin(x), std::cos(x)}; }
+/// The same for a forward-mode AutoDiff scalar: the values' pair once, the derivatives as Eigen's
+/// own sin and cos form them.
+template <typename D>
+SinCos<Eigen::AutoDiffScalar<D>> sinCos(const Eigen::AutoDiffScalar<D>& x) {
+  using AD = Eigen::AutoDiffScalar<D>;
+  const SinCos<double> v = sinCos(x.value());
+  return {AD(v.sin, x.derivatives() * v.cos), AD(v.cos, x.derivatives() * (-v.sin))};
+}
 
 /// Environment and vehicle quantities that depend on the state only through h and gamma.
 template <typename S>
@@ -33,15 +50,19 @@ struct WindVariation {
 /// Eq. 7 (with MODEL-NOTES' reading of the split last term): wdot_N = (dw_N/dh) hdot and
 /// likewise for east, projected on the wind axes of Eq. 1.
 template <typename S>
-WindVariation<S> windVariation(const S& speed, const S& gamma, const S& psi, const S& phi,
+WindVariation<S> windVariation(const S& speed, const SinCos<S>& gamma, const SinCos<S>& psi, const SinCos<S>& phi,
                                const LocalEnvironment<S>& env) {
-  using std::cos;
-  using std::sin;
-  const S hdot = speed * sin(gamma);
+  const S &cg = gamma.cos, &sg = gamma.sin, &cp = psi.cos, &sp = psi.sin, &cf = phi.cos, &sf = phi.sin;
+  const S hdot = speed * sg;
   const S wn = env.dwind_north * hdot, we = env.dwind_east * hdot;
-  const S cg = cos(gamma), sg = sin(gamma), cp = cos(psi), sp = sin(psi), cf = cos(phi), sf = sin(phi);
   return {wn * cg * cp + we * cg * sp, wn * (sf * sg * cp - cf * sp) + we * (sf * sg * sp + cf * cp),
           wn * (cf * sg * cp + sf * sp) + we * (cf * sg * sp - sf * cp)};
+}
+/// The same from the angles (rad).
+template <typename S>
+WindVariation<S> windVariation(const S& speed, const S& gamma, const S& psi, const S& phi,
+                               const LocalEnvironment<S>& env) {
+  return windVariation(speed, sinCos(gamma), sinCos(psi), sinCos(phi), env);
 }
 
 /// State derivative of Eqs. 4 and 9:
@@ -56,25 +77,21 @@ Eigen::Matrix<S, 6, 1> equationsOfMotion(const Eigen::Matrix<S, 6, 1>& x, const 
                                          const LocalEnvironment<S>& env, double net_weight_n, double area_m2,
                                          const std::array<double, 5>& lift_coeff,
                                          const std::array<double, 5>& drag_coeff) {
-  using std::cos;
-  using std::sin;
   const S& V = x(0);
-  const S& g = x(1);
-  const S& psi = x(2);
   const S& alpha = u(1);
-  const S& phi = u(2);
+  const SinCos<S> g = sinCos(x(1)), psi = sinCos(x(2)), a = sinCos(alpha), phi = sinCos(u(2));
   const S T = u(0) * env.max_thrust;
   const S qS = 0.5 * env.density * V * V * area_m2;
   const S L = qS * polynomial(lift_coeff, alpha), D = qS * polynomial(drag_coeff, alpha);
   const WindVariation<S> w = windVariation(V, g, psi, phi, env);
-  const S cg = cos(g), sg = sin(g), cf = cos(phi), sf = sin(phi);
-  const S normal = T * sin(alpha) + L;
+  const S &cg = g.cos, &sg = g.sin, &cf = phi.cos, &sf = phi.sin;
+  const S normal = T * a.sin + L;
   Eigen::Matrix<S, 6, 1> xdot;
-  xdot(0) = (T * cos(alpha) - D - net_weight_n * sg) / env.total_mass - w.wx;
+  xdot(0) = (T * a.cos - D - net_weight_n * sg) / env.total_mass - w.wx;
   xdot(1) = (normal * cf - net_weight_n * cg) / (env.total_mass * V) + (w.wz * cf + w.wy * sf) / V;
   xdot(2) = normal * sf / (env.total_mass * V * cg) + (w.wz * sf - w.wy * cf) / (V * cg);
-  xdot(3) = V * cg * cos(psi) + env.wind_north;
-  xdot(4) = V * cg * sin(psi) + env.wind_east;
+  xdot(3) = V * cg * psi.cos + env.wind_north;
+  xdot(4) = V * cg * psi.sin + env.wind_east;
   xdot(5) = V * sg;
   return xdot;
 }
