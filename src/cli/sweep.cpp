@@ -119,7 +119,7 @@ int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const Pl
     if (sw.progress)
       std::cerr << "[sweep] " << q + 1 << "/" << requests.size() << " " << s.name << ": " << toString(o.result.status)
                 << (o.result.success && !o.recheck_ok ? " (re-check FAILED)" : "") << " in " << o.result.solve_time_s
-                << " s" << std::endl;
+                << " s (" << stagesSummary(o.result.stages) << ")" << std::endl;
     outcomes.push_back(std::move(o));
   }
 

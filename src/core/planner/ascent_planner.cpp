@@ -72,6 +72,11 @@ constexpr int kCoarseRestoration = 25;
 /// (docs/BENCHMARKS.md); one that takes longer is crawling (inertia corrections far from
 /// feasible), and the wind continuation is the better start.
 constexpr double kCoarseSeconds = 8.0;
+/// Wall time of the requested grid's solve at most: from a coarse point it converged in at most
+/// 1.5 s (49 iterations) in the sweeps of docs/BENCHMARKS.md, and a 201-node plan takes ~5 s in
+/// all; the ones that failed ran 85-100 s, up to 0.6 s an iteration (inertia corrections far from
+/// feasible), before Ipopt gave up.
+constexpr double kSolveSeconds = 20.0;
 /// The same mid-flight, where no wind continuation follows: there one that converged took at most
 /// 2 s (9 of 9 in the closed loop's replans, docs/BENCHMARKS.md "Diverging solves"), and the
 /// failures that ran to 8 s kept a replanning controller (and a lockstep clock) waiting.
@@ -276,9 +281,9 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 /// than kContinuationMinStep, kContinuationBudgetS after the first. The grid is the coarse one on the start's t_f.
 /// Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest lambda solved (-1: not
 /// even `from`).
-constexpr int kContinuationSolves = 8;
+constexpr int kContinuationSolves = 16;
 constexpr double kContinuationBudgetS = 20.0;  ///< s of wall time for all the steps after the first solve
-constexpr double kContinuationMinStep = 0.125;
+constexpr double kContinuationMinStep = 1.0 / 32.0;
 constexpr double kContinuationFirstStep = 0.5, kReplanFirstStep = 1.0;
 constexpr int kContinuationIterations = 150, kContinuationRestoration = 10;
 constexpr double kContinuationSeconds = 5.0;
@@ -771,8 +776,11 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         start = startFrom(nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z));
       }
     }
-    PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr);
+    PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr,
+                                    {kMaxStageIterations, -1, kSolveSeconds});
     const SolverResult& sr = solved.solver;
+    // Stopped by the stage's own limit, not by the plan's deadline: a solve that did not converge.
+    const bool stage_limit = sr.status == SolverStatus::kTimeLimit && c.remaining() > 0.1;
     res.solver_status = sr.status;
     if (sr.status == SolverStatus::kCancelled) return finish(PlanStatus::kCancelled, "cancelled (" + sr.detail + ")");
     const double kkt = checkOptimality(*solved.nlp, sr.z, &sr).stationarity;
@@ -781,9 +789,10 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     // An iteration limit, or a stalled line search, near a feasible point still gives a plan when
     // the polish makes it feasible and the verifier passes it: returned with its solver status and
     // first-order residual (not proven optimal: `first_order_optimal` says whether it is).
-    const bool usable = sr.converged() ||
-                        ((sr.status == SolverStatus::kIterationLimit || sr.status == SolverStatus::kNumericalFailure) &&
-                         sr.max_violation <= kNearFeasibleViolation);
+    const bool usable =
+        sr.converged() ||
+        ((sr.status == SolverStatus::kIterationLimit || sr.status == SolverStatus::kNumericalFailure || stage_limit) &&
+         sr.max_violation <= kNearFeasibleViolation);
     if (usable)  // for a replan from this plan (shiftedWarmStart)
       res.multipliers = solved.nlp->timedMultipliers(sr.z, sr.constraint_multipliers, sr.lower_bound_multipliers,
                                                      sr.upper_bound_multipliers);
@@ -807,9 +816,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       recordPlan(c, *solved.nlp, sr.z, kkt);
     }
     std::ostringstream msg;
-    msg << toString(sr.status) << " (" << sr.detail << "); " << res.verification.summary() << "; first-order residual "
-        << kkt;
-    PlanStatus status = statusOf(sr.status);
+    msg << toString(sr.status) << " (" << sr.detail << (stage_limit ? ", the requested grid's solve limit" : "")
+        << "); " << res.verification.summary() << "; first-order residual " << kkt;
+    PlanStatus status = stage_limit ? PlanStatus::kNotConverged : statusOf(sr.status);
     if (sr.converged() && !res.verification.ok()) status = PlanStatus::kVerificationFailed;
     if (usable && res.verification.ok()) status = PlanStatus::kSuccess;
     if (status == PlanStatus::kSuccess && !recorded) {  // an accepted refinement passed it already
