@@ -315,9 +315,9 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   app->Options()->SetIntegerValue("mumps_mem_percent", 20);
   // MUMPS' fill-reducing ordering of a warm start: SCOTCH (3). MUMPS' automatic choice takes AMF
   // for KKT systems under ~10^4 rows (a replan, a continuation step), whose factorizations took
-  // 6-10x the flops of SCOTCH's near the solution; a cold solve keeps the automatic choice, its
-  // 1.3x did not pay for the slower first iterations far from feasible (docs/BENCHMARKS.md "MUMPS'
-  // ordering").
+  // 4-14x the flops of SCOTCH's there. A cold solve keeps the automatic choice: SCOTCH saved 1.3-
+  // 1.7x of its flops, but requests that fail then took longer to fail, their iterates far from
+  // feasible following other paths (docs/BENCHMARKS.md "MUMPS' ordering").
   if (options.warm_start) app->Options()->SetIntegerValue("mumps_pivot_order", 3);
   if (options.pivot_tolerance > 0.0 && !app->Options()->SetNumericValue("mumps_pivtol", options.pivot_tolerance)) {
     SolverResult r;

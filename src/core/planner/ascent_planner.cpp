@@ -73,8 +73,8 @@ constexpr int kCoarseRestoration = 25;
 /// feasible), and the wind continuation is the better start.
 constexpr double kCoarseSeconds = 8.0;
 /// Wall time of the requested grid's solve at most: from a coarse point it converged in at most
-/// 1.5 s (49 iterations) in the sweeps of docs/BENCHMARKS.md, and a 201-node plan takes ~5 s in
-/// all; the ones that failed ran 85-100 s, up to 0.6 s an iteration (inertia corrections far from
+/// 1.9 s (15-55 iterations) in the sweeps of docs/BENCHMARKS.md, and a 201-node plan takes ~5 s in
+/// all; the ones that failed ran 11-96 s, up to 0.6 s an iteration (inertia corrections far from
 /// feasible), before Ipopt gave up.
 constexpr double kSolveSeconds = 20.0;
 /// The same mid-flight, where no wind continuation follows: there one that converged took at most
