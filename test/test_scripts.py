@@ -134,6 +134,9 @@ class PlanningCommands(unittest.TestCase):
                 rows = f.read().splitlines()
             self.assertTrue(rows[0].startswith("name,category,wind,eta,"))
             self.assertGreaterEqual(len(rows), 3)
+            # A row is the request to the last digit (random stations need more than 6 of them).
+            north = rows[1].split(",")[rows[0].split(",").index("target_north_m")]
+            self.assertGreater(len(north.lstrip("-").replace(".", "")), 10, rows[1])
 
 
 class PlotAscent(unittest.TestCase):

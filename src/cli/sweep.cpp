@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -169,12 +171,16 @@ int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const Pl
     if (!f) throw InputError(sw.csv + ": cannot open for writing");
     f << "name,category,wind,eta,target_altitude_m,target_north_m,target_east_m,target_heading_deg,"
          "initial_heading_deg,success,verified,status,final_time_h,solve_time_s,iterations\n";
+    // The request's columns to the last digit that tells doubles apart: a row is the request
+    // (a planner's outcome can hang on the last digits of a station); the results to 6 digits.
+    const int request_digits = std::numeric_limits<double>::max_digits10, result_digits = 6;
     for (const Outcome& o : outcomes) {
       const Scenario& s = o.request.scenario;
       const BoundaryConditions& bc = s.boundary;
-      f << s.name << ',' << o.request.category << ',' << s.wind << ',' << s.eta << ',' << bc.target_altitude_m << ','
-        << bc.target_north_m << ',' << bc.target_east_m << ',' << rad2deg(bc.target_heading_rad) << ','
-        << rad2deg(bc.initial(kHeading)) << ',' << o.result.success << ',' << o.recheck_ok << ','
+      f << std::setprecision(request_digits) << s.name << ',' << o.request.category << ',' << s.wind << ',' << s.eta
+        << ',' << bc.target_altitude_m << ',' << bc.target_north_m << ',' << bc.target_east_m << ','
+        << rad2deg(bc.target_heading_rad) << ',' << rad2deg(bc.initial(kHeading)) << ','
+        << std::setprecision(result_digits) << o.result.success << ',' << o.recheck_ok << ','
         << toString(o.result.status) << ',' << o.result.final_time_s / 3600.0 << ',' << o.result.solve_time_s << ','
         << o.result.iterations << '\n';
     }
