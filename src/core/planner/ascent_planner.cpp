@@ -108,6 +108,11 @@ struct PhaseResult {
   std::unique_ptr<MultipleShooting> nlp;
 };
 
+/// The wall-clock limits of the stages in this file (kCoarseSeconds, kSolveSeconds, ...) were
+/// measured on the default grid, >= 1000 RK4 steps (config/planner.yaml); an iteration costs at
+/// least in proportion to the steps, and so do the limits of a finer grid (PlanContext::limitScale).
+constexpr double kLimitGridSteps = 1000.0;
+
 /// The phases share the request, the deadline and the progress callback.
 struct PlanContext {
   const AirshipDynamics& model;      ///< the model plans are verified on
@@ -117,6 +122,8 @@ struct PlanContext {
   Clock::time_point start;
   PlanResult& result;
   double remaining() const { return options.max_time_s - secondsSince(start); }
+  /// The factor of the stages' wall-clock limits: 1 up to kLimitGridSteps, then the steps' ratio.
+  double limitScale() const { return std::max(1.0, options.min_total_steps / kLimitGridSteps); }
 };
 
 TranscriptionOptions transcriptionOptions(const PlanOptions& o, int steps_per_interval) {
@@ -190,8 +197,9 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   // kMaxWarmSeconds is not near the new solution (e.g. the wind changed much): better to fail
   // over to the guess early (planAscent).
   const bool warm = c.options.warm_start.has_value();
-  so.max_time_s =
-      std::max(0.05, std::min(limits.seconds, warm ? std::min(c.remaining(), kMaxWarmSeconds) : c.remaining()));
+  const double scale = c.limitScale();
+  so.max_time_s = std::max(
+      0.05, std::min(limits.seconds * scale, warm ? std::min(c.remaining(), kMaxWarmSeconds * scale) : c.remaining()));
   so.max_iterations = warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations;
   so.max_restoration_iterations = limits.restoration_iterations;
   so.exact_hessian = c.options.exact_hessian;
@@ -335,7 +343,8 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
   double step = warm ? kReplanFirstStep : kContinuationFirstStep;
   const double min_step = warm ? kReplanFirstStep : kContinuationMinStep;
   const auto t0 = Clock::now();
-  for (int solves = 1; solves < kContinuationSolves && step >= min_step && secondsSince(t0) < kContinuationBudgetS;
+  for (int solves = 1;
+       solves < kContinuationSolves && step >= min_step && secondsSince(t0) < kContinuationBudgetS * c.limitScale();
        ++solves) {
     const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
