@@ -100,4 +100,18 @@ TEST(PlannerDefaults, RangeChecksAcceptTheirBoundsAndNameTheValueOutside) {
   EXPECT_EQ(checkMaxSolveTime(3600.0), "");
   EXPECT_NE(checkMaxSolveTime(0.0), "");
   EXPECT_NE(checkMaxSolveTime(std::numeric_limits<double>::infinity()), "");
+  EXPECT_EQ(checkStageTimeLimits(StageTimeLimits{}), "");
+  StageTimeLimits zero_solve;
+  zero_solve.solve_s = 0.0;
+  EXPECT_EQ(checkStageTimeLimits(zero_solve), "solve_s must be in (0, 3600] s (got 0)");
+  PlanOptions o = PlanOptions{};
+  o.nodes = 41, o.min_total_steps = 1000, o.refine_steps_factor = 8, o.max_time_s = 60.0;
+  EXPECT_NO_THROW(validate(o));
+  o.stage_time_limits.warm_s = std::numeric_limits<double>::quiet_NaN();
+  try {
+    validate(o);
+    ADD_FAILURE() << "accepted a NaN stage limit";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("stage_time_limits: warm_s must be in", 0), 0u) << e.what();
+  }
 }

@@ -407,3 +407,27 @@ TEST(Planner, TheTimeLimitEndsThePlanInTime) {
   EXPECT_EQ(r.status, PlanStatus::kTimeout) << r.message;
   EXPECT_LE(r.solve_time_s, po.max_time_s + 0.5) << r.message;
 }
+
+// The requested grid's solve stopped by its own wall-clock limit (StageTimeLimits::solve_s, here
+// 1 ms: Ipopt's 0.05 s floor) is a solve that did not converge, never a TIMEOUT of the plan: the
+// message names the limit, and a plan is returned only when the polish makes the stopped point
+// feasible and the verifier passes it, then not first-order optimal.
+TEST(Planner, TheRequestedGridsSolveLimitEndsItsSolveAsNotConverged) {
+  const Scenario& sc = test::scenarios().get("case1");
+  PlanOptions po = test::planOptions();
+  po.stage_time_limits.solve_s = 1e-3;
+  const PlanResult r = planAscent(test::modelFor(sc), sc, po);
+  EXPECT_NE(r.status, PlanStatus::kTimeout) << r.message;
+  EXPECT_NE(r.message.find("the requested grid's solve limit"), std::string::npos) << r.message;
+  const auto solve =
+      std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "solve"; });
+  ASSERT_NE(solve, r.stages.end()) << stagesSummary(r.stages);
+  EXPECT_EQ(solve->status, "TIME_LIMIT");
+  EXPECT_LT(solve->solve_time_s, 2.0);  // 0.05 s and one iteration, generous for a loaded machine
+  if (r.success) {
+    EXPECT_TRUE(r.verification.ok());
+    EXPECT_FALSE(r.first_order_optimal) << r.message;
+  } else {
+    EXPECT_EQ(r.status, PlanStatus::kNotConverged) << r.message;
+  }
+}

@@ -3,6 +3,7 @@
 ///        min f(z) s.t. c_l <= c(z) <= c_u, z_l <= z <= z_u (Eqs. 21-22; an equality has c_l = c_u).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,15 +35,21 @@ struct NlpData {
   double objective = 0.0;
   Eigen::VectorXd gradient;     ///< df/dz (filled with derivatives)
   Eigen::VectorXd constraints;  ///< c(z)
-  Eigen::VectorXd jacobian;     ///< dc/dz values in jacobianPattern() order (with derivatives)
+  /// dc/dz values in jacobianPattern() order (with derivatives; empty in a values-only object)
+  Eigen::VectorXd jacobian;
   bool has_derivatives = false;
 };
 
 using SparseMatrixRM = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
+class JacobianAssembler;
+
 class NlpProblem {
  public:
-  virtual ~NlpProblem() = default;
+  NlpProblem();
+  NlpProblem(const NlpProblem&) = delete;
+  NlpProblem& operator=(const NlpProblem&) = delete;
+  virtual ~NlpProblem();
   virtual int numVariables() const = 0;
   virtual int numConstraints() const = 0;
   /// The named variable and constraint blocks, in order, covering every variable and row.
@@ -63,8 +70,16 @@ class NlpProblem {
   virtual const SparsityPattern& hessianPattern() const;
   virtual void hessian(const Eigen::VectorXd& z, double sigma, const Eigen::VectorXd& lambda, Eigen::VectorXd& values);
 
-  /// A data object sized for this problem.
-  NlpData createData() const;
+  /// A data object sized for this problem. Values only (`derivatives` false): no Jacobian storage,
+  /// for evaluate(z, false, data) alone (on a refinement's grid the Jacobian is ~10^6 values).
+  NlpData createData(bool derivatives = true) const;
+  /// The Jacobian's compressed structure, built at the first call from the pattern (which never
+  /// changes) and kept for the problem's lifetime: every caller that needs the matrix at many
+  /// points (the feasibility polish) shares it.
+  JacobianAssembler& jacobianAssembler();
+
+ private:
+  std::unique_ptr<JacobianAssembler> assembler_;
 };
 
 /// Largest violation of the constraint bounds, max_i max(c_l,i - c_i, c_i - c_u,i, 0).

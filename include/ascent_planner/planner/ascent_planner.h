@@ -40,6 +40,34 @@ struct WarmStart {
 /// io/planner_defaults.h, every key required), their one source for the command line, the node
 /// and the launch file. Here the numbers are zeros that validate() rejects, so options that never
 /// read the file fail loudly; backend and exact_hessian have no invalid value to start from.
+/// Wall time of each stage of a plan at most, s, on the default grid (>= 1000 RK4 steps; a finer
+/// grid's limits grow with its steps), measured on the 2-core reference machine of
+/// docs/BENCHMARKS.md. A stage stopped by its own limit is a solve that did not converge: the plan
+/// goes on to its next start or ends NOT_CONVERGED, unlike the plan's own max_time_s (TIMEOUT).
+struct StageTimeLimits {
+  /// The coarse solve from the guess: one that converges does so in 1-5 s; one that takes longer
+  /// is crawling (inertia corrections far from feasible), and the wind continuation is the
+  /// better start.
+  double coarse_s = 8.0;
+  /// The same mid-flight, where no wind continuation follows: there one that converged took at
+  /// most 2 s (9 of 9 in the closed loop's replans, docs/BENCHMARKS.md "Diverging solves"), and
+  /// the failures that ran to 8 s kept a replanning controller (and a lockstep clock) waiting.
+  double mid_flight_coarse_s = 4.0;
+  /// One step of the wind continuation after its first solve (which has coarse_s).
+  double continuation_step_s = 5.0;
+  /// All the wind continuation's steps after its first solve.
+  double continuation_s = 20.0;
+  /// The requested grid's solve: from a coarse point it converged in at most 1.9 s (15-55
+  /// iterations) in the sweeps, and a 201-node plan takes ~5 s in all; the ones that failed ran
+  /// 11-96 s, up to 0.6 s an iteration (inertia corrections far from feasible), before Ipopt gave
+  /// up. Stopped here: NOT_CONVERGED, "the requested grid's solve limit".
+  double solve_s = 20.0;
+  /// Every stage of a warm-started plan (a replan from the previous plan): one that converges does
+  /// so in a few seconds; one that does not (a wind that changed, Ipopt's restoration phase on
+  /// 40,000 path rows) is cut short and the plan made again from the guess.
+  double warm_s = 10.0;
+};
+
 struct PlanOptions {
   SolverBackend backend = SolverBackend::kIpopt;  ///< `solver`
   int nodes = 0;                                  ///< `nodes`: control nodes (nodes - 1 shooting intervals)
@@ -50,6 +78,8 @@ struct PlanOptions {
   double max_time_s = 0.0;  ///< `max_solve_time`: wall-clock limit of the whole plan, s
   /// `hessian`: Ipopt uses the Newton Hessian of the Lagrangian (true) or limited-memory BFGS.
   bool exact_hessian = true;
+  /// The stages' own wall-clock limits; larger ones on a slower computer.
+  StageTimeLimits stage_time_limits;
   VerificationTolerances tolerances;
   /// A warm start (e.g. the previous plan shifted to the new start when replanning); otherwise
   /// the guidance-law guess of initial_guess.h. A warm-started plan that fails is planned again
@@ -66,6 +96,9 @@ std::string checkNodes(int nodes);              ///< [3, 401]
 std::string checkSteps(int steps, int nodes);   ///< [nodes - 1, 100000]: at least one step per interval
 std::string checkRefine(int refine);            ///< [1, 64]
 std::string checkMaxSolveTime(double seconds);  ///< (0, 3600] s
+/// Every limit of StageTimeLimits in (0, 3600] s; "" or the first that is not, e.g. "solve_s must
+/// be in (0, 3600] s (got 0)".
+std::string checkStageTimeLimits(const StageTimeLimits& limits);
 /// All of them. @throws std::invalid_argument "<field> <why>".
 void validate(const PlanOptions& options);
 

@@ -14,7 +14,15 @@ namespace ascent_planner {
 
 namespace {
 
-using Derivative = Eigen::Matrix<double, kStateDim + kControlDim, 1>;
+/// The rates' AutoDiff directions: V, gamma, psi, h and the three controls. North and east enter
+/// no rate (the wind and the atmosphere vary with h only), so their columns of A are zero and
+/// carry no direction (7 directions, not 9: the AutoDiff arithmetic is ~2/9 less).
+constexpr int kRateDirections = 7;
+/// The direction of each state component, -1 for north and east.
+constexpr int kStateDirection[kStateDim] = {0, 1, 2, -1, -1, 3};
+static_assert(kSpeed == 0 && kGamma == 1 && kHeading == 2 && kNorth == 3 && kEast == 4 && kAltitude == 5,
+              "kStateDirection follows the state's layout");
+using Derivative = Eigen::Matrix<double, kRateDirections, 1>;
 using AD = Eigen::AutoDiffScalar<Derivative>;
 
 void requirePositive(double v, const char* name) {
@@ -178,11 +186,12 @@ State AirshipDynamics::rates(const State& x, const Control& u) const {
 }
 
 State AirshipDynamics::rates(const State& x, const Control& u, StateMatrix& A, ControlMatrix& B) const {
-  constexpr int n = kStateDim + kControlDim;
+  constexpr int n = kRateDirections;
   Eigen::Matrix<AD, kStateDim, 1> xa;
   Eigen::Matrix<AD, kControlDim, 1> ua;
-  for (int i = 0; i < kStateDim; ++i) xa(i) = AD(x(i), n, i);
-  for (int i = 0; i < kControlDim; ++i) ua(i) = AD(u(i), n, kStateDim + i);
+  for (int i = 0; i < kStateDim; ++i)
+    xa(i) = kStateDirection[i] >= 0 ? AD(x(i), n, kStateDirection[i]) : AD(x(i), Derivative::Zero());
+  for (int i = 0; i < kControlDim; ++i) ua(i) = AD(u(i), n, n - kControlDim + i);
   const double h = x(kAltitude);
   const AtmosphereSample atm = atmosphere_->at(h);
   const WindSample w = wind_->at(h);
@@ -203,8 +212,9 @@ State AirshipDynamics::rates(const State& x, const Control& u, StateMatrix& A, C
   State out;
   for (int i = 0; i < kStateDim; ++i) {
     out(i) = f(i).value();
-    A.row(i) = f(i).derivatives().head<kStateDim>().transpose();
-    B.row(i) = f(i).derivatives().tail<kControlDim>().transpose();
+    const Derivative& d = f(i).derivatives();
+    for (int j = 0; j < kStateDim; ++j) A(i, j) = kStateDirection[j] >= 0 ? d(kStateDirection[j]) : 0.0;
+    B.row(i) = d.tail<kControlDim>().transpose();
   }
   return out;
 }

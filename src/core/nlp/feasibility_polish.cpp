@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <optional>
 #include <set>
 #include <vector>
 
@@ -58,17 +57,17 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
     return v;
   };
   r.z = z0.cwiseMax(zl).cwiseMin(zu);
-  NlpData d = p.createData(), trial = p.createData();
-  // Points are tried on their values alone; the Jacobian, the costly part on a refinement's grid,
-  // only at a point another step starts from (not at the last, nor at rejected trials).
+  // Points are tried on their values alone (a values-only data object: no Jacobian storage); the
+  // Jacobian, the costly part on a refinement's grid, only at a point another step starts from
+  // (not at the last, nor at rejected trials), into storage allocated at the first such step.
+  NlpData d = p.createData(false), trial = p.createData(false);
   p.evaluate(r.z, false, d);
   r.initial_violation = r.final_violation = violation(d);
-  std::set<int> pinned_groups;                 // groups whose worst row an earlier iteration pinned
-  std::optional<JacobianAssembler> assembler;  // built at the first step that needs it
+  std::set<int> pinned_groups;  // groups whose worst row an earlier iteration pinned
   for (r.iterations = 0; r.iterations < max_it && r.final_violation > tol; ++r.iterations) {
+    if (d.jacobian.size() == 0) d = p.createData(true);
     p.evaluate(r.z, true, d);
-    if (!assembler) assembler.emplace(p);
-    const SparseMatrixRM& J = assembler->fill(d);
+    const SparseMatrixRM& J = p.jacobianAssembler().fill(d);
     std::vector<int> rows;
     Eigen::VectorXd target(m);
     std::map<int, int> worst_of_group;  // group -> its most violated row
@@ -130,7 +129,7 @@ PolishResult polishFeasibility(NlpProblem& p, const Eigen::VectorXd& z0, double 
       const double v = violation(trial);
       if (v < r.final_violation) {
         r.z = zt;
-        std::swap(d, trial);
+        d.constraints.swap(trial.constraints);  // d's Jacobian is refilled at the next step
         r.final_violation = v;
         improved = true;
         break;

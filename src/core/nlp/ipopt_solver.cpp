@@ -356,7 +356,7 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     return r;
   }
   r = nlp->result();
-  NlpData d = problem.createData();
+  NlpData d = problem.createData(false);
   try {
     problem.evaluate(r.z, false, d);
     r.max_violation = maxViolation(problem, d);

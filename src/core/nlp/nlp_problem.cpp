@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace ascent_planner {
 
@@ -14,12 +15,20 @@ void NlpProblem::hessian(const Eigen::VectorXd&, double, const Eigen::VectorXd&,
   throw std::logic_error("this problem has no exact Hessian");
 }
 
-NlpData NlpProblem::createData() const {
+NlpProblem::NlpProblem() = default;
+NlpProblem::~NlpProblem() = default;
+
+NlpData NlpProblem::createData(bool derivatives) const {
   NlpData d;
   d.gradient.setZero(numVariables());
   d.constraints.setZero(numConstraints());
-  d.jacobian.setZero(jacobianPattern().nnz());
+  if (derivatives) d.jacobian.setZero(jacobianPattern().nnz());
   return d;
+}
+
+JacobianAssembler& NlpProblem::jacobianAssembler() {
+  if (!assembler_) assembler_ = std::make_unique<JacobianAssembler>(*this);
+  return *assembler_;
 }
 
 double maxViolation(const NlpProblem& p, const NlpData& d) {
@@ -31,17 +40,25 @@ double maxViolation(const NlpProblem& p, const NlpData& d) {
 }
 
 JacobianAssembler::JacobianAssembler(const NlpProblem& p) {
-  // Compressed row storage straight from the pattern (a counting sort by row, each row's few
-  // entries sorted by column): Eigen's setFromTriplets goes through a column-major copy, which on
-  // a refinement's grid cost more than the Gauss-Newton step it served.
+  // Compressed row storage straight from the pattern, in O(nnz): a stable counting sort of the
+  // entries by column, then one by row, leaves each row's entries in column order (Eigen's
+  // setFromTriplets goes through a column-major copy, and sorting row by row with a comparison
+  // cost more than the Gauss-Newton step it served on a refinement's ~10^6 entries).
   const SparsityPattern& pat = p.jacobianPattern();
-  const int m = p.numConstraints(), nnz = pat.nnz();
-  std::vector<int> start(m + 1, 0);
-  for (int r : pat.rows) ++start[r + 1];
-  for (int i = 0; i < m; ++i) start[i + 1] += start[i];
-  std::vector<int> order(nnz), next(start.begin(), start.end() - 1);
-  for (int k = 0; k < nnz; ++k) order[next[pat.rows[k]]++] = k;
-  J_.resize(m, p.numVariables());
+  const int m = p.numConstraints(), n = p.numVariables(), nnz = pat.nnz();
+  const auto countingSort = [nnz](const std::vector<int>& key, int keys, const std::vector<int>& in,
+                                  std::vector<int>& out, std::vector<int>& start) {
+    start.assign(keys + 1, 0);
+    for (int k = 0; k < nnz; ++k) ++start[key[k] + 1];
+    for (int i = 0; i < keys; ++i) start[i + 1] += start[i];
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (int k : in) out[next[key[k]]++] = k;
+  };
+  std::vector<int> identity(nnz), by_col(nnz), order(nnz), col_start, row_start;
+  for (int k = 0; k < nnz; ++k) identity[k] = k;
+  countingSort(pat.cols, n, identity, by_col, col_start);
+  countingSort(pat.rows, m, by_col, order, row_start);
+  J_.resize(m, n);
   J_.resizeNonZeros(nnz);
   slot_.assign(nnz, 0);
   int* outer = J_.outerIndexPtr();
@@ -49,12 +66,10 @@ JacobianAssembler::JacobianAssembler(const NlpProblem& p) {
   int out = 0;
   for (int i = 0; i < m; ++i) {
     outer[i] = out;
-    const auto first = order.begin() + start[i], last = order.begin() + start[i + 1];
-    std::sort(first, last, [&pat](int a, int b) { return pat.cols[a] < pat.cols[b]; });
-    for (auto it = first; it != last; ++it) {
-      const int col = pat.cols[*it];
+    for (int q = row_start[i]; q < row_start[i + 1]; ++q) {
+      const int col = pat.cols[order[q]];
       if (!(out > outer[i] && inner[out - 1] == col)) inner[out++] = col;  // a duplicate shares its slot
-      slot_[*it] = out - 1;
+      slot_[order[q]] = out - 1;
     }
   }
   outer[m] = out;

@@ -12,7 +12,7 @@ OptimalityReport checkOptimality(NlpProblem& p, const Eigen::VectorXd& z, const 
   OptimalityReport r;
   NlpData d = p.createData();
   p.evaluate(z, true, d);
-  const SparseMatrixRM J = jacobianMatrix(p, d);
+  const SparseMatrixRM& J = p.jacobianAssembler().fill(d);
   const Eigen::VectorXd zl = p.variableLower(), zu = p.variableUpper();
   const Eigen::VectorXd cl = p.constraintLower(), cu = p.constraintUpper();
   const int n = p.numVariables(), m = p.numConstraints();

@@ -53,7 +53,7 @@ struct Context {
         if (need_grad) ++iterations;
       }
       if (need_grad) {
-        jac = Eigen::MatrixXd(jacobianMatrix(*problem, data));
+        jac = Eigen::MatrixXd(problem->jacobianAssembler().fill(data));
         z_last = z_cached;
         f_last = data.objective;
         v_last = maxViolation(*problem, data);
@@ -195,7 +195,7 @@ SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     out.z = ctx.z_last;
     out.objective = ctx.f_last;
   }
-  NlpData d = problem.createData();
+  NlpData d = problem.createData(false);
   try {
     problem.evaluate(out.z, false, d);
     out.max_violation = maxViolation(problem, d);

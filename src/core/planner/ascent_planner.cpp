@@ -34,12 +34,10 @@ constexpr double kPolishTolerance = 1e-9;
 /// (docs/BENCHMARKS.md); an infeasible one (an airspace the jet stream must leave) ends here, in a
 /// few seconds, with the constraints that could not be met named.
 constexpr int kMaxStageIterations = 400;
-/// Iterations and wall time of a warm-started solve (a mid-flight replan from the previous plan)
-/// at most: one that converges does so in a few seconds (docs/BENCHMARKS.md); one that does not
-/// (a wind that changed, Ipopt's restoration phase on 40,000 path rows) is cut short and the plan
-/// made again from the guess.
+/// Iterations of a warm-started solve (a mid-flight replan from the previous plan) at most: one
+/// that converges does so in a few dozen (docs/BENCHMARKS.md); one that does not (a wind that
+/// changed) is cut short, as by StageTimeLimits::warm_s, and the plan made again from the guess.
 constexpr int kMaxWarmIterations = 150;
-constexpr double kMaxWarmSeconds = 10.0;
 /// MUMPS' pivot tolerance of a replan's solves and of the wind continuation's steps, started from
 /// an earlier solve's point and multipliers: at Ipopt's 1e-6 a replan's factorizations delayed
 /// pivots and grew their workspace, each taking 2-3x as long as one of a cold start's finer grid
@@ -68,19 +66,6 @@ constexpr double kCoarseMaxStepS = 90.0;
 /// needs more is one the wind continuation starts better from (a restoration iteration on the
 /// coarse grid's path rows costs ten normal ones).
 constexpr int kCoarseRestoration = 25;
-/// Wall time of the coarse solve from the guess at most: one that converges does so in 1-5 s
-/// (docs/BENCHMARKS.md); one that takes longer is crawling (inertia corrections far from
-/// feasible), and the wind continuation is the better start.
-constexpr double kCoarseSeconds = 8.0;
-/// Wall time of the requested grid's solve at most: from a coarse point it converged in at most
-/// 1.9 s (15-55 iterations) in the sweeps of docs/BENCHMARKS.md, and a 201-node plan takes ~5 s in
-/// all; the ones that failed ran 11-96 s, up to 0.6 s an iteration (inertia corrections far from
-/// feasible), before Ipopt gave up.
-constexpr double kSolveSeconds = 20.0;
-/// The same mid-flight, where no wind continuation follows: there one that converged took at most
-/// 2 s (9 of 9 in the closed loop's replans, docs/BENCHMARKS.md "Diverging solves"), and the
-/// failures that ran to 8 s kept a replanning controller (and a lockstep clock) waiting.
-constexpr double kMidFlightCoarseSeconds = 4.0;
 
 /// A start of controls and the states flown under them, without multipliers, on the options' grid.
 WarmStart startFrom(ControlSchedule controls, Trajectory states) {
@@ -108,7 +93,7 @@ struct PhaseResult {
   std::unique_ptr<MultipleShooting> nlp;
 };
 
-/// The wall-clock limits of the stages in this file (kCoarseSeconds, kSolveSeconds, ...) were
+/// The wall-clock limits of the stages (PlanOptions::stage_time_limits) were
 /// measured on the default grid, >= 1000 RK4 steps (config/planner.yaml); an iteration costs at
 /// least in proportion to the steps, and so do the limits of a finer grid (PlanContext::limitScale).
 constexpr double kLimitGridSteps = 1000.0;
@@ -167,12 +152,22 @@ int coarseNodes(const PlanOptions& o, double t_f, int spi) {
 /// RK4 steps per control interval of the requested grid: at least min_total_steps in all.
 int stepsPerInterval(const PlanOptions& o) { return (o.min_total_steps + o.nodes - 2) / (o.nodes - 1); }
 
+/// Scaled optimality and constraint tolerances of a stage whose point only starts another one
+/// (the coarse solve, a wind continuation step): 1e-5 is 0.1 m of position and 1e-6 rad of gamma.
+/// Ipopt's last iterations to 1e-8 / 1e-9 move such a point less than the next grid does (its
+/// defects start at ~1e-2): measured, cases 1-4 take 5-14 fewer iterations in all with the same
+/// t_f (docs/BENCHMARKS.md "Tolerances of a start").
+constexpr double kStartOptimalityTolerance = 1e-4, kStartConstraintTolerance = 1e-5;
+
 /// What one stage may spend at most (besides the plan's own deadline).
 struct StageLimits {
   int iterations = kMaxStageIterations;
   int restoration_iterations = -1;  ///< successive; -1: the backend's own
   double seconds = std::numeric_limits<double>::infinity();
   bool warm_pivot_tolerance = false;  ///< kWarmPivotTolerance when the stage is warm-started
+  /// The stage's point only starts another stage: kStart*Tolerance instead of the backend's
+  /// defaults (SolverOptions).
+  bool start_only = false;
 };
 
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
@@ -194,17 +189,22 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   }
   SolverOptions so;
   // Every stage of a warm-started plan (a replan) that needs more than kMaxWarmIterations or
-  // kMaxWarmSeconds is not near the new solution (e.g. the wind changed much): better to fail
+  // StageTimeLimits::warm_s is not near the new solution (e.g. the wind changed much): better to fail
   // over to the guess early (planAscent).
   const bool warm = c.options.warm_start.has_value();
   const double scale = c.limitScale();
   so.max_time_s = std::max(
-      0.05, std::min(limits.seconds * scale, warm ? std::min(c.remaining(), kMaxWarmSeconds * scale) : c.remaining()));
+      0.05, std::min(limits.seconds * scale,
+                     warm ? std::min(c.remaining(), c.options.stage_time_limits.warm_s * scale) : c.remaining()));
   so.max_iterations = warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations;
   so.max_restoration_iterations = limits.restoration_iterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
+  if (limits.start_only) {
+    so.optimality_tolerance = kStartOptimalityTolerance;
+    so.constraint_tolerance = kStartConstraintTolerance;
+  }
   const bool earlier_multipliers =
       earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints();
   if (earlier_multipliers && earlier->nlp->nodes() == out.nlp->nodes()) {
@@ -284,17 +284,15 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 /// cost 1-5 s each time; the replan is then made from the guess), one that succeeds doubled. A
 /// step close enough to the last solution converges in a few dozen Newton iterations without
 /// Ipopt's restoration phase; one that needs more than kContinuationRestoration restoration
-/// iterations in a row, kContinuationIterations in all or kContinuationSeconds is too long (a
-/// restoration iteration on the path rows costs ten normal ones). At most kContinuationSolves solves, steps no smaller
-/// than kContinuationMinStep, kContinuationBudgetS after the first. The grid is the coarse one on the start's t_f.
-/// Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest lambda solved (-1: not
-/// even `from`).
+/// iterations in a row, kContinuationIterations in all or StageTimeLimits::continuation_step_s is too long
+/// (a restoration iteration on the path rows costs ten normal ones). At most kContinuationSolves solves, steps no
+/// smaller than kContinuationMinStep, StageTimeLimits::continuation_s after the first. The grid is the coarse one on
+/// the start's t_f. Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest lambda
+/// solved (-1: not even `from`).
 constexpr int kContinuationSolves = 16;
-constexpr double kContinuationBudgetS = 20.0;  ///< s of wall time for all the steps after the first solve
 constexpr double kContinuationMinStep = 1.0 / 32.0;
 constexpr double kContinuationFirstStep = 0.5, kReplanFirstStep = 1.0;
 constexpr int kContinuationIterations = 150, kContinuationRestoration = 10;
-constexpr double kContinuationSeconds = 5.0;
 struct Continuation {
   std::optional<PhaseResult> solved;  ///< the coarse phase in the requested wind
   double reached = -1.0;              ///< the largest lambda solved (-1: not even `from`)
@@ -325,9 +323,10 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     std::ostringstream name;
     name << "wind_" << lambda;
     // The first solve has the coarse solve's limits; the steps are the continuation's.
-    const StageLimits limits =
-        earlier ? StageLimits{kContinuationIterations, kContinuationRestoration, kContinuationSeconds, true}
-                : StageLimits{kMaxStageIterations, kCoarseRestoration, kCoarseSeconds};
+    const StageLimits limits = earlier ? StageLimits{kContinuationIterations, kContinuationRestoration,
+                                                     c.options.stage_time_limits.continuation_step_s, true, true}
+                                       : StageLimits{kMaxStageIterations, kCoarseRestoration,
+                                                     c.options.stage_time_limits.coarse_s, false, true};
     return solvePhase(at, solver, name.str(), steps_per_interval, start, earlier, limits);
   };
   const auto interrupted = [&](const PhaseResult& p) {
@@ -343,8 +342,8 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
   double step = warm ? kReplanFirstStep : kContinuationFirstStep;
   const double min_step = warm ? kReplanFirstStep : kContinuationMinStep;
   const auto t0 = Clock::now();
-  for (int solves = 1;
-       solves < kContinuationSolves && step >= min_step && secondsSince(t0) < kContinuationBudgetS * c.limitScale();
+  for (int solves = 1; solves < kContinuationSolves && step >= min_step &&
+                       secondsSince(t0) < c.options.stage_time_limits.continuation_s * c.limitScale();
        ++solves) {
     const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
@@ -399,7 +398,7 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
     out.polish = polishFeasibility(*out.nlp, out.z, kPolishTolerance, PolishRows::kEqualities);
     out.z = out.polish.z;
     out.equalities = out.polish.converged;
-    NlpData d = out.nlp->createData();
+    NlpData d = out.nlp->createData(false);
     out.nlp->evaluate(out.z, false, d);
     if (out.polish.converged && maxViolation(*out.nlp, d) > kPolishTolerance) {
       const std::vector<int> groups = out.nlp->rowGroups();
@@ -407,7 +406,7 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
       out.polish.iterations += all.iterations;
       out.polish.final_violation = all.final_violation;
       out.polish.converged = all.converged;
-      NlpData e = out.nlp->createData();
+      NlpData e = out.nlp->createData(false);
       out.nlp->evaluate(all.z, false, e);
       // Keep the all-rows polish only where its defects stay met (it trades them against the rows).
       double eq = 0.0;
@@ -596,6 +595,20 @@ std::string checkMaxSolveTime(double seconds) {
   return outside("(0, " + std::to_string(static_cast<int>(kMaxSolveTimeS)) + "] s", got.str());
 }
 
+std::string checkStageTimeLimits(const StageTimeLimits& l) {
+  const std::pair<const char*, double> limits[] = {{"coarse_s", l.coarse_s},
+                                                   {"mid_flight_coarse_s", l.mid_flight_coarse_s},
+                                                   {"continuation_step_s", l.continuation_step_s},
+                                                   {"continuation_s", l.continuation_s},
+                                                   {"solve_s", l.solve_s},
+                                                   {"warm_s", l.warm_s}};
+  for (const auto& [name, seconds] : limits) {
+    const std::string why = checkMaxSolveTime(seconds);
+    if (!why.empty()) return std::string(name) + " " + why;
+  }
+  return "";
+}
+
 void validate(const PlanOptions& o) {
   const auto require = [](const std::string& why, const char* field) {
     if (!why.empty()) throw std::invalid_argument(std::string(field) + " " + why);
@@ -604,6 +617,7 @@ void validate(const PlanOptions& o) {
   require(checkSteps(o.min_total_steps, o.nodes), "steps");
   require(checkRefine(o.refine_steps_factor), "refine");
   require(checkMaxSolveTime(o.max_time_s), "max_solve_time");
+  require(checkStageTimeLimits(o.stage_time_limits), "stage_time_limits:");
 }
 
 namespace {
@@ -674,7 +688,8 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       if (spi_coarse * (coarse_options.nodes - 1) < spi * (o.nodes - 1)) {
         coarse = solvePhase(
             cc, *solver, "coarse", spi_coarse, start, nullptr,
-            {kMaxStageIterations, kCoarseRestoration, fromGround(c) ? kCoarseSeconds : kMidFlightCoarseSeconds});
+            {kMaxStageIterations, kCoarseRestoration,
+             fromGround(c) ? o.stage_time_limits.coarse_s : o.stage_time_limits.mid_flight_coarse_s, false, true});
         if (stoppedPlan(*coarse)) return stop(*coarse);
         // From the ground where no wind continuation follows (calm air), a coarse solve from the
         // guess that is no good start is tried once more with the limited-memory Hessian, whose
@@ -685,8 +700,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
           PlanOptions limited = coarse_options;
           limited.exact_hessian = false;
           PlanContext cl{model, optimizer, scenario, limited, t0, res};
-          PhaseResult again = solvePhase(cl, *solver, "coarse_limited_memory", spi_coarse, start, nullptr,
-                                         {kMaxStageIterations, kCoarseRestoration, kCoarseSeconds});
+          PhaseResult again =
+              solvePhase(cl, *solver, "coarse_limited_memory", spi_coarse, start, nullptr,
+                         {kMaxStageIterations, kCoarseRestoration, o.stage_time_limits.coarse_s, false, true});
           if (stoppedPlan(again)) return stop(again);
           if (goodStart(again)) coarse = std::move(again);
         }
@@ -786,7 +802,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       }
     }
     PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr,
-                                    {kMaxStageIterations, -1, kSolveSeconds});
+                                    {kMaxStageIterations, -1, o.stage_time_limits.solve_s});
     const SolverResult& sr = solved.solver;
     // Stopped by the stage's own limit, not by the plan's deadline: a solve that did not converge.
     const bool stage_limit = sr.status == SolverStatus::kTimeLimit && c.remaining() > 0.1;

@@ -263,6 +263,8 @@ void MultipleShooting::rollout(const Eigen::VectorXd& z, bool derivatives) {
 
 void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpData& d) {
   const int N = intervals(), S = seg_steps_;
+  if (derivatives && d.jacobian.size() != jac_.nnz())
+    throw std::invalid_argument("MultipleShooting: derivatives need a data object made with them");
   rollout(z, derivatives);
   d.has_derivatives = derivatives;
   const std::vector<Control> u = nodeControls(z);
