@@ -335,6 +335,32 @@ TEST(NlpProblem, TheJacobianMatrixSumsDuplicatesAndKeepsEmptyRows) {
   EXPECT_EQ(Eigen::MatrixXd(a.fill(d)), -2.0 * expected);
 }
 
+// A values-only data object holds no Jacobian storage and serves evaluations without
+// derivatives; asking it for derivatives is an error, not a write past its end. The problem's
+// assembler is built once and shared: the same object at every call, refilled from each data.
+TEST(NlpProblem, AValuesOnlyDataObjectAndTheSharedAssembler) {
+  TranscriptionOptions to;
+  to.nodes = 4;
+  to.steps_per_interval = 3;
+  Fixture f("case2", to, 3000.0, 5);
+  NlpData values = f.nlp.createData(false), full = f.nlp.createData();
+  EXPECT_EQ(values.jacobian.size(), 0);
+  EXPECT_EQ(full.jacobian.size(), f.nlp.jacobianPattern().nnz());
+  f.nlp.evaluate(f.z, false, values);
+  f.nlp.evaluate(f.z, true, full);
+  EXPECT_TRUE(values.constraints.isApprox(full.constraints, 1e-12));
+  EXPECT_NEAR(values.objective, full.objective, 1e-12 * std::abs(full.objective));
+  EXPECT_THROW(f.nlp.evaluate(f.z, true, values), std::invalid_argument);
+  JacobianAssembler& a = f.nlp.jacobianAssembler();
+  EXPECT_EQ(&a, &f.nlp.jacobianAssembler());
+  EXPECT_THROW(a.fill(values), std::invalid_argument);
+  // The pattern's coordinates summed into a dense matrix, independently of the assembler.
+  const SparsityPattern& pat = f.nlp.jacobianPattern();
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(f.nlp.numConstraints(), f.nlp.numVariables());
+  for (int k = 0; k < pat.nnz(); ++k) expected(pat.rows[k], pat.cols[k]) += full.jacobian(k);
+  EXPECT_EQ(Eigen::MatrixXd(a.fill(full)), expected);
+}
+
 TEST(Backends, BothSolveAKnownProblemAndIpoptReturnsItsMultipliers) {
   for (SolverBackend b : {SolverBackend::kIpopt, SolverBackend::kSlsqp}) {
     Toy toy;

@@ -90,7 +90,16 @@ TEST(Planner, Case1IsTheReferenceHelix) {
 // each weighted plan beats the minimum-time plan on its own cost.
 TEST(Planner, Table3TrendsHoldBetweenConvergedPlans) {
   const PlanResult &c1 = planFor("case1"), &c2 = planFor("case2"), &c3 = planFor("case3"), &c4 = planFor("case4");
-  for (const PlanResult* r : {&c1, &c2, &c3, &c4}) ASSERT_TRUE(r->success) << r->scenario.name << ": " << r->message;
+  for (const PlanResult* r : {&c1, &c2, &c3, &c4}) {
+    ASSERT_TRUE(r->success) << r->scenario.name << ": " << r->message;
+    // The coarse solve only starts the requested grid and stops at loose tolerances; the
+    // requested grid's solve keeps Ipopt's tight ones (its scaled violation ~1e-7 and below).
+    const auto solve =
+        std::find_if(r->stages.begin(), r->stages.end(), [](const StageReport& s) { return s.name == "solve"; });
+    ASSERT_NE(solve, r->stages.end()) << stagesSummary(r->stages);
+    EXPECT_EQ(solve->status, "CONVERGED");
+    EXPECT_LT(solve->max_violation, 1e-6) << r->scenario.name << ": " << stagesSummary(r->stages);
+  }
   EXPECT_LT(c1.final_time_s, c2.final_time_s);
   EXPECT_LT(c2.final_time_s, c3.final_time_s);
   EXPECT_LT(c3.final_time_s, c4.final_time_s);
@@ -409,7 +418,7 @@ TEST(Planner, TheTimeLimitEndsThePlanInTime) {
 }
 
 // The requested grid's solve stopped by its own wall-clock limit (StageTimeLimits::solve_s, here
-// 1 ms: Ipopt's 0.05 s floor) is a solve that did not converge, never a TIMEOUT of the plan: the
+// 1 ms: the planner's floor of 0.05 s) is a solve that did not converge, never a TIMEOUT of the plan: the
 // message names the limit, and a plan is returned only when the polish makes the stopped point
 // feasible and the verifier passes it, then not first-order optimal.
 TEST(Planner, TheRequestedGridsSolveLimitEndsItsSolveAsNotConverged) {

@@ -61,7 +61,8 @@ class NlpProblem {
   virtual Eigen::VectorXd constraintUpper() const = 0;
   /// The Jacobian's pattern, fixed for the problem's lifetime.
   virtual const SparsityPattern& jacobianPattern() const = 0;
-  /// calc (values) and, with derivatives, calcDiff (gradient and Jacobian values) at z.
+  /// calc (values) and, with derivatives, calcDiff (gradient and Jacobian values) at z; with
+  /// derivatives `data` must come from createData(true).
   /// @throws std::runtime_error when the model cannot be evaluated there (e.g. a diverged rollout).
   virtual void evaluate(const Eigen::VectorXd& z, bool derivatives, NlpData& data) = 0;
 

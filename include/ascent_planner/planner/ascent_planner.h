@@ -36,14 +36,12 @@ struct WarmStart {
   WindModelPtr wind;
 };
 
-/// The settings of a plan. The first six come from config/planner.yaml (loadPlannerDefaults in
-/// io/planner_defaults.h, every key required), their one source for the command line, the node
-/// and the launch file. Here the numbers are zeros that validate() rejects, so options that never
-/// read the file fail loudly; backend and exact_hessian have no invalid value to start from.
 /// Wall time of each stage of a plan at most, s, on the default grid (>= 1000 RK4 steps; a finer
 /// grid's limits grow with its steps), measured on the 2-core reference machine of
 /// docs/BENCHMARKS.md. A stage stopped by its own limit is a solve that did not converge: the plan
 /// goes on to its next start or ends NOT_CONVERGED, unlike the plan's own max_time_s (TIMEOUT).
+/// Set from code (PlanOptions::stage_time_limits, e.g. larger ones on a slower computer); not a key
+/// of config/planner.yaml, a node parameter or a command-line flag.
 struct StageTimeLimits {
   /// The coarse solve from the guess: one that converges does so in 1-5 s; one that takes longer
   /// is crawling (inertia corrections far from feasible), and the wind continuation is the
@@ -68,6 +66,10 @@ struct StageTimeLimits {
   double warm_s = 10.0;
 };
 
+/// The settings of a plan. The first six come from config/planner.yaml (loadPlannerDefaults in
+/// io/planner_defaults.h, every key required), their one source for the command line, the node
+/// and the launch file. Here the numbers are zeros that validate() rejects, so options that never
+/// read the file fail loudly; backend and exact_hessian have no invalid value to start from.
 struct PlanOptions {
   SolverBackend backend = SolverBackend::kIpopt;  ///< `solver`
   int nodes = 0;                                  ///< `nodes`: control nodes (nodes - 1 shooting intervals)

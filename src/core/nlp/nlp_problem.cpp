@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace ascent_planner {
@@ -55,7 +56,11 @@ JacobianAssembler::JacobianAssembler(const NlpProblem& p) {
     for (int k : in) out[next[key[k]]++] = k;
   };
   std::vector<int> identity(nnz), by_col(nnz), order(nnz), col_start, row_start;
-  for (int k = 0; k < nnz; ++k) identity[k] = k;
+  for (int k = 0; k < nnz; ++k) {
+    if (pat.rows[k] < 0 || pat.rows[k] >= m || pat.cols[k] < 0 || pat.cols[k] >= n)
+      throw std::invalid_argument("JacobianAssembler: pattern entry " + std::to_string(k) + " outside the matrix");
+    identity[k] = k;
+  }
   countingSort(pat.cols, n, identity, by_col, col_start);
   countingSort(pat.rows, m, by_col, order, row_start);
   J_.resize(m, n);
@@ -77,6 +82,8 @@ JacobianAssembler::JacobianAssembler(const NlpProblem& p) {
 }
 
 const SparseMatrixRM& JacobianAssembler::fill(const NlpData& d) {
+  if (d.jacobian.size() != static_cast<Eigen::Index>(slot_.size()))
+    throw std::invalid_argument("JacobianAssembler: the data holds no Jacobian of this problem's pattern");
   double* value = J_.valuePtr();
   std::fill(value, value + J_.nonZeros(), 0.0);
   for (std::size_t k = 0; k < slot_.size(); ++k) value[slot_[k]] += d.jacobian(static_cast<Eigen::Index>(k));
