@@ -48,6 +48,12 @@ void expectFinerReplayOnTarget(const PlanResult& r) {
   EXPECT_LE(std::abs(xf(kAltitude) - bc.target_altitude_m), 50.0) << r.scenario.name;
 }
 
+/// The first stage of `r` named `name`, or nullptr.
+const StageReport* findStage(const PlanResult& r, const std::string& name) {
+  const auto it = std::find_if(r.stages.begin(), r.stages.end(), [&](const StageReport& s) { return s.name == name; });
+  return it == r.stages.end() ? nullptr : &*it;
+}
+
 }  // namespace
 
 // Each of Table 3's cases from a cold start: verified to the paper's tolerances on the returned
@@ -94,9 +100,8 @@ TEST(Planner, Table3TrendsHoldBetweenConvergedPlans) {
     ASSERT_TRUE(r->success) << r->scenario.name << ": " << r->message;
     // The coarse solve only starts the requested grid and stops at loose tolerances; the
     // requested grid's solve keeps Ipopt's tight ones (its scaled violation ~1e-7 and below).
-    const auto solve =
-        std::find_if(r->stages.begin(), r->stages.end(), [](const StageReport& s) { return s.name == "solve"; });
-    ASSERT_NE(solve, r->stages.end()) << stagesSummary(r->stages);
+    const StageReport* solve = findStage(*r, "solve");
+    ASSERT_NE(solve, nullptr) << stagesSummary(r->stages);
     EXPECT_EQ(solve->status, "CONVERGED");
     EXPECT_LT(solve->max_violation, 1e-6) << r->scenario.name << ": " << stagesSummary(r->stages);
   }
@@ -139,9 +144,8 @@ TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
   ASSERT_FALSE(r.stages.empty());
   EXPECT_EQ(r.stages.front().name, "coarse");
   EXPECT_EQ(r.stages.front().nodes, 41);
-  const auto solve =
-      std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "solve"; });
-  ASSERT_NE(solve, r.stages.end());
+  const StageReport* solve = findStage(r, "solve");
+  ASSERT_NE(solve, nullptr);
   EXPECT_EQ(solve->nodes, 201);
   EXPECT_LE(r.final_time_s, c2.final_time_s);
 }
@@ -278,11 +282,10 @@ TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
       if (n.rfind("warm_wind_", 0) == 0) EXPECT_TRUE(n == "warm_wind_0" || n == "warm_wind_1") << all.str();
     // A coarse solve from the guess is a good start when converged or within the planner's
     // near-feasible violation (0.1 scaled); else, or without one, no requested grid follows.
-    const auto coarse =
-        std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "coarse"; });
-    if (coarse == r.stages.end() || (coarse->status != "CONVERGED" && coarse->max_violation > 0.1))
+    const StageReport* coarse = findStage(r, "coarse");
+    if (!coarse || (coarse->status != "CONVERGED" && coarse->max_violation > 0.1))
       EXPECT_FALSE(has("solve")) << all.str();
-    EXPECT_EQ(coarse != r.stages.end(), scale == 1.3) << all.str();  // the two cases this checks
+    EXPECT_EQ(coarse != nullptr, scale == 1.3) << all.str();  // the two cases this checks
     EXPECT_NE(r.message.find("from the guess after the warm start failed"), std::string::npos) << r.message;
   }
 }
@@ -428,9 +431,8 @@ TEST(Planner, TheRequestedGridsSolveLimitEndsItsSolveAsNotConverged) {
   const PlanResult r = planAscent(test::modelFor(sc), sc, po);
   EXPECT_NE(r.status, PlanStatus::kTimeout) << r.message;
   EXPECT_NE(r.message.find("the requested grid's solve limit"), std::string::npos) << r.message;
-  const auto solve =
-      std::find_if(r.stages.begin(), r.stages.end(), [](const StageReport& s) { return s.name == "solve"; });
-  ASSERT_NE(solve, r.stages.end()) << stagesSummary(r.stages);
+  const StageReport* solve = findStage(r, "solve");
+  ASSERT_NE(solve, nullptr) << stagesSummary(r.stages);
   EXPECT_EQ(solve->status, "TIME_LIMIT");
   EXPECT_LT(solve->solve_time_s, 2.0);  // 0.05 s and one iteration, generous for a loaded machine
   if (r.success) {

@@ -107,6 +107,9 @@ struct PlanContext {
   Clock::time_point start;
   PlanResult& result;
   double remaining() const { return options.max_time_s - secondsSince(start); }
+  /// Whether a solve that ended with `status` was stopped by the plan's deadline (its time limit
+  /// with less than 0.1 s of the plan left) rather than by its stage's own limit.
+  bool stoppedByDeadline(SolverStatus status) const { return status == SolverStatus::kTimeLimit && remaining() <= 0.1; }
   /// The factor of the stages' wall-clock limits: 1 up to kLimitGridSteps, then the steps' ratio.
   double limitScale() const { return std::max(1.0, options.min_total_steps / kLimitGridSteps); }
 };
@@ -332,7 +335,7 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
   const auto interrupted = [&](const PhaseResult& p) {
     const SolverStatus s = p.solver.status;
     // A step cut short by its own time limit is a failed step; the plan's deadline is not.
-    if (s != SolverStatus::kCancelled && !(s == SolverStatus::kTimeLimit && c.remaining() <= 0.1)) return false;
+    if (s != SolverStatus::kCancelled && !c.stoppedByDeadline(s)) return false;
     out.stopped = s;
     return true;
   };
@@ -672,7 +675,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       // A coarse solve ended by the plan's deadline or a cancellation ends the plan.
       const auto stoppedPlan = [&](const PhaseResult& p) {
         const SolverStatus st = p.solver.status;
-        return st == SolverStatus::kCancelled || (st == SolverStatus::kTimeLimit && c.remaining() <= 0.1);
+        return st == SolverStatus::kCancelled || c.stoppedByDeadline(st);
       };
       const auto stop = [&](const PhaseResult& p) {
         res.solver_status = p.solver.status;
@@ -805,7 +808,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
                                     {kMaxStageIterations, -1, o.stage_time_limits.solve_s});
     const SolverResult& sr = solved.solver;
     // Stopped by the stage's own limit, not by the plan's deadline: a solve that did not converge.
-    const bool stage_limit = sr.status == SolverStatus::kTimeLimit && c.remaining() > 0.1;
+    const bool stage_limit = sr.status == SolverStatus::kTimeLimit && !c.stoppedByDeadline(sr.status);
     res.solver_status = sr.status;
     if (sr.status == SolverStatus::kCancelled) return finish(PlanStatus::kCancelled, "cancelled (" + sr.detail + ")");
     const double kkt = checkOptimality(*solved.nlp, sr.z, &sr).stationarity;
