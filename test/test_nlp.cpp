@@ -49,6 +49,7 @@ struct DerivativeCase {
   std::string scenario;
   int steps_per_segment;  ///< 0: a segment per control interval
   PathRows rows;
+  int path_row_stride = 1;
 };
 
 class TranscriptionDerivatives : public ::testing::TestWithParam<DerivativeCase> {};
@@ -61,6 +62,7 @@ TEST_P(TranscriptionDerivatives, JacobianInsideThePatternAndMatchingFiniteDiffer
   to.steps_per_interval = 4;
   to.steps_per_segment = GetParam().steps_per_segment;
   to.path_rows = GetParam().rows;
+  to.path_row_stride = GetParam().path_row_stride;
   Fixture f(GetParam().scenario, to, 3000.0, 3);
   NlpData d = f.nlp.createData();
   f.nlp.evaluate(f.z, true, d);
@@ -96,6 +98,7 @@ TEST_P(TranscriptionDerivatives, HessianMatchesDifferencesOfTheGradient) {
   to.nodes = 5;
   to.steps_per_interval = 4;
   to.steps_per_segment = GetParam().steps_per_segment;
+  to.path_row_stride = GetParam().path_row_stride;
   Fixture f(GetParam().scenario, to, 3000.0, 5);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -132,6 +135,8 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionDerivatives,
                                            DerivativeCase{"case4", 2, PathRows::kEveryStep},
                                            DerivativeCase{"case2_power", 1, PathRows::kEveryStep},
                                            DerivativeCase{"case1_free_gamma", 0, PathRows::kEveryStep},
+                                           DerivativeCase{"case2", 0, PathRows::kEveryStep, 2},
+                                           DerivativeCase{"case2_power", 0, PathRows::kEveryStep, 4},
                                            DerivativeCase{"case2", 0, PathRows::kIntervalEnvelope}));
 
 // The transcription's rows are the constraint set's at every step: the state bounds as variable
@@ -155,6 +160,52 @@ TEST(Transcription, EveryStepRowsAndNodeBoundsAreTheConstraintSet) {
   TranscriptionOptions exact = to;
   exact.margins = false;
   EXPECT_NEAR(MultipleShooting(m, sc, exact).variableUpper()(x1 + kGamma) * 0.1, sc.bounds.gamma_max_rad, 1e-12);
+}
+
+// Path rows at every k-th step: the same rows as at every step, at those steps only (the
+// shooting nodes keep their bounds and rows); a stride that does not divide a segment is refused.
+TEST(Transcription, StridedPathRowsAreTheEveryStepRowsAtThoseSteps) {
+  const Scenario& sc = test::scenarios().get("case2_power");
+  const AirshipDynamics m = test::modelFor(sc).forOptimization();
+  TranscriptionOptions to;
+  to.nodes = 4;
+  to.steps_per_interval = 6;
+  MultipleShooting every(m, sc, to);
+  TranscriptionOptions st = to;
+  st.path_row_stride = 3;
+  MultipleShooting strided(m, sc, st);
+  EXPECT_EQ(strided.pathRowStride(), 3);
+  const int nc = static_cast<int>(PathConstraintSet(sc, m).constraints().size());
+  const int node_rows = every.numConstraints() - (18 + 5 + 3 * 5 * nc);  // the nonlinear ones at the 3 nodes
+  ASSERT_GT(node_rows, 0);
+  EXPECT_EQ(strided.numConstraints(), 18 + 5 + 3 * 1 * nc + node_rows);  // one row step (step 3) per interval
+  EXPECT_EQ(strided.variableLower(), every.variableLower());
+  EXPECT_EQ(strided.variableUpper(), every.variableUpper());
+  const InitialGuess g = guidanceGuess(m, sc);
+  const Eigen::VectorXd z = every.encode(g.controls, 3000.0, &g.flown);
+  ASSERT_EQ(strided.encode(g.controls, 3000.0, &g.flown), z);
+  NlpData de = every.createData(false), ds = strided.createData(false);
+  every.evaluate(z, false, de);
+  strided.evaluate(z, false, ds);
+  const int path = 18 + 5;
+  EXPECT_EQ(ds.constraints.head(path), de.constraints.head(path));  // defects and terminal rows
+  for (int i = 0; i < 3; ++i)  // interval i's row step is every-step row step 3 (the third of five)
+    for (int c = 0; c < nc; ++c)
+      EXPECT_EQ(ds.constraints(path + i * nc + c), de.constraints(path + (i * 5 + 2) * nc + c)) << i << ", " << c;
+  EXPECT_EQ(ds.constraints.tail(node_rows), de.constraints.tail(node_rows));
+  EXPECT_EQ(strided.constraintLower().tail(node_rows), every.constraintLower().tail(node_rows));
+
+  // Multipliers carried from every step to every third keep their sum over each segment.
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(every.numConstraints());
+  const Eigen::VectorXd mapped = strided.mapMultipliers(every, ones);
+  for (int i = path; i < path + 3 * nc; ++i) EXPECT_NEAR(mapped(i), 6.0 / 2.0, 1e-12) << i;
+  EXPECT_EQ(mapped.head(path), ones.head(path));
+  EXPECT_EQ(mapped.tail(node_rows), ones.tail(node_rows));  // node rows one to one
+
+  st.path_row_stride = 4;
+  EXPECT_THROW(MultipleShooting(m, sc, st), std::invalid_argument);
+  st.path_row_stride = 0;
+  EXPECT_THROW(MultipleShooting(m, sc, st), std::invalid_argument);
 }
 
 TEST(TimedMultipliers, InterpolateHoldBeyondTheEndsAndShiftTheClock) {
@@ -209,6 +260,14 @@ TEST(TimedMultipliers, RoundTripOnTheSameGridAndDensitiesOnAFinerOne) {
   ASSERT_EQ(path.name, "path");
   for (int i = path.offset; i < path.offset + path.size; ++i) EXPECT_NEAR(r2(i), 1.0, 1e-12) << i;
   for (int i = 0; i < path.offset; ++i) EXPECT_NEAR(r2(i), 2.0, 1e-12) << i;  // defects, terminal
+
+  // On the 8-step grid with a row at every other step (and at the nodes), each row stands for two
+  // steps' time again.
+  fine_o.path_row_stride = 2;
+  const MultipleShooting strided(m, sc, fine_o);
+  ASSERT_TRUE(strided.readMultipliers(a.timedMultipliers(z, two, none, none), tf, r2, lo2, hi2));
+  const NlpBlock& spath = strided.constraintBlocks()[2];
+  for (int i = spath.offset; i < spath.offset + spath.size; ++i) EXPECT_NEAR(r2(i), 2.0, 1e-12) << i;
 
   // Interval envelopes (SLSQP) have no timed multipliers.
   TranscriptionOptions env = to;

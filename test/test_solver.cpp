@@ -150,6 +150,28 @@ TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
   EXPECT_LE(r.final_time_s, c2.final_time_s);
 }
 
+
+// A grid four times finer than the default (100 RK4 steps per control interval) has its path rows
+// at every 4th step, as dense as the default grid's: it converges to the default grid's ascent
+// (with a row at every step it ended at a 10.8 h flight that failed the verification), and the
+// plan it returns, on 8x its steps, holds every path constraint at every step.
+TEST(Planner, AFourTimesFinerGridConvergesToTheSameAscent) {
+  const PlanResult& c2 = planFor("case2");
+  ASSERT_TRUE(c2.success) << c2.message;
+  PlanOptions po = test::planOptions();
+  po.min_total_steps = 4 * po.min_total_steps;
+  const PlanResult r = planAscent(test::modelFor(c2.scenario), c2.scenario, po);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_TRUE(r.first_order_optimal) << r.kkt_residual;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  const StageReport* solve = findStage(r, "solve");
+  ASSERT_NE(solve, nullptr) << stagesSummary(r.stages);
+  EXPECT_EQ(solve->status, "CONVERGED");
+  EXPECT_GE(solve->steps, po.min_total_steps);
+  EXPECT_EQ(r.steps, solve->steps * po.refine_steps_factor);
+  EXPECT_NEAR(r.final_time_s, c2.final_time_s, 2e-3 * c2.final_time_s);
+}
 // A mid-flight replan: half way along case 2's plan, warm-started from the plan shifted there,
 // it plans and verifies from that state.
 TEST(Planner, MidFlightReplanFromTheShiftedPlan) {

@@ -37,6 +37,9 @@ struct TranscriptionOptions {
   /// interval; 1: every step is a shooting node).
   int steps_per_segment = 0;
   PathRows path_rows = PathRows::kEveryStep;
+  /// kEveryStep only: the intermediate path rows at every `path_row_stride`-th RK4 step of each
+  /// segment (divides the segment's steps; 1: at every step). The nodes keep theirs either way.
+  int path_row_stride = 1;
   double envelope_sharpness = 200.0;  ///< KS sharpness in scaled units (kIntervalEnvelope only)
   /// Keep each path constraint PathConstraint::margin inside its bounds (the optimization's
   /// grids); false: the bounds themselves (the grid a plan is returned on).
@@ -54,8 +57,8 @@ struct TranscriptionOptions {
 /// every segment once (in parallel where OpenMP is available) and every term reads that rollout.
 class MultipleShooting final : public NlpProblem {
  public:
-  /// @throws std::invalid_argument for fewer than 2 nodes, no steps, or a segment length that
-  ///         does not divide the interval.
+  /// @throws std::invalid_argument for fewer than 2 nodes, no steps, a segment length that does
+  ///         not divide the interval, or a path row stride that does not divide the segment.
   MultipleShooting(const AirshipDynamics& model, const Scenario& scenario, const TranscriptionOptions& options);
 
   int numVariables() const override { return n_; }
@@ -95,8 +98,8 @@ class MultipleShooting final : public NlpProblem {
   Trajectory trajectory(const Eigen::VectorXd& z) const;
   /// Constraint multipliers of another transcription of the same problem with the same nodes and
   /// segments (e.g. on a coarser integration grid) carried over to this one: defects, terminal and
-  /// node rows one to one, every-step rows from the nearest step of the same segment and
-  /// constraint (scaled by the ratio of steps, so that the sum over a segment is kept). Variables
+  /// node rows one to one, every-step rows from the nearest row step of the same segment and
+  /// constraint (scaled by the ratio of rows, so that the sum over a segment is kept). Variables
   /// and their bound multipliers are laid out alike and need no mapping.
   Eigen::VectorXd mapMultipliers(const MultipleShooting& from, const Eigen::VectorXd& multipliers) const;
   /// The multipliers of a solution z of this transcription (of its rows and of the lower and
@@ -108,6 +111,8 @@ class MultipleShooting final : public NlpProblem {
   /// this transcription; zeros where `m` has no series). Every-step path rows only, else false.
   bool readMultipliers(const TimedMultipliers& m, double final_time_s, Eigen::VectorXd& rows, Eigen::VectorXd& lower,
                        Eigen::VectorXd& upper) const;
+  /// RK4 steps between two intermediate path rows (TranscriptionOptions::path_row_stride).
+  int pathRowStride() const { return stride_; }
   /// A group per row for the feasibility polish: the rows of one path constraint at the steps of
   /// one segment share a group (they are nearly dependent); -1 for every other row.
   std::vector<int> rowGroups() const;
@@ -121,6 +126,12 @@ class MultipleShooting final : public NlpProblem {
   int timeCol() const { return 3 * nodes_; }
   int stateCol(int node) const { return 3 * nodes_ + 1 + kStateDim * (node - 1); }  ///< shooting node >= 1
   int intervalOf(int segment) const { return segment / per_interval_; }
+  /// Intermediate steps of a segment with path rows: j = stride_, 2 stride_, ... < seg_steps_.
+  int rowSteps() const { return seg_steps_ / stride_ - 1; }
+  /// The first row of intermediate row step q (1-based, at RK4 step q stride_) of segment s.
+  int pathRow(int s, int q) const {
+    return row_path_ + (s * rowSteps() + (q - 1)) * static_cast<int>(row_constraints_.size());
+  }
   SegmentGrid grid(int segment) const;
   State nodeState(const Eigen::VectorXd& z, int node) const;
   /// Columns of a segment's local variables (-1 where x_0 is fixed).
@@ -138,7 +149,7 @@ class MultipleShooting final : public NlpProblem {
   TranscriptionOptions opt_;
   PathConstraintSet constraints_;
   VariableScales scales_;
-  int nodes_, steps_, seg_steps_, per_interval_, segments_, n_ = 0, m_ = 0;
+  int nodes_, steps_, seg_steps_, stride_ = 1, per_interval_, segments_, n_ = 0, m_ = 0;
   std::vector<NlpBlock> var_blocks_, con_blocks_;
   Eigen::VectorXd z_lo_, z_hi_, c_lo_, c_hi_;
   SparsityPattern jac_, hess_;

@@ -114,11 +114,33 @@ struct PlanContext {
   double limitScale() const { return std::max(1.0, options.min_total_steps / kLimitGridSteps); }
 };
 
+/// Intermediate path rows of an optimization grid per control interval and path constraint, at
+/// most: the default grid's (1000 RK4 steps on 41 nodes). Ipopt converges on that grid; with a row
+/// at every step of a finer one (case 2 on 2000 steps, 50 per interval) it converged to a slower
+/// ascent (5.209 h against 5.173 h), on 3000 and 4000 steps to none (a 7-11 h flight), even from
+/// the 1000-step solution and with a shooting node at every step; with rows at every 4th step of
+/// 4000 it converged to the 1000-step grid's ascent (docs/BENCHMARKS.md "Finer optimization
+/// grids"). The plan is returned on a grid with every row (polishOnGrid) and verified at every
+/// step either way, as the default grid's plan is on its 8x finer one.
+constexpr int kMaxRowStepsPerInterval = 25;
+
+/// RK4 steps between two intermediate path rows of an optimization grid of `spi` steps per
+/// control interval: the fewest that keep kMaxRowStepsPerInterval, or, when that one does not
+/// divide `spi` (a coarse grid; the requested one is made to fit, stepsPerInterval), the largest
+/// divisor below it.
+int pathRowStride(int spi) {
+  int k = (spi + kMaxRowStepsPerInterval - 1) / kMaxRowStepsPerInterval;
+  while (spi % k != 0) --k;
+  return k;
+}
+
+/// An optimization grid of `steps_per_interval` RK4 steps per control interval.
 TranscriptionOptions transcriptionOptions(const PlanOptions& o, int steps_per_interval) {
   TranscriptionOptions to;
   to.nodes = o.nodes;
   to.steps_per_interval = steps_per_interval;
   to.path_rows = o.backend == SolverBackend::kIpopt ? PathRows::kEveryStep : PathRows::kIntervalEnvelope;
+  if (to.path_rows == PathRows::kEveryStep) to.path_row_stride = pathRowStride(steps_per_interval);
   return to;
 }
 
@@ -152,8 +174,13 @@ int coarseNodes(const PlanOptions& o, double t_f, int spi) {
   return fewer >= kCoarseMinNodes ? fewer : o.nodes;
 }
 
-/// RK4 steps per control interval of the requested grid: at least min_total_steps in all.
-int stepsPerInterval(const PlanOptions& o) { return (o.min_total_steps + o.nodes - 2) / (o.nodes - 1); }
+/// RK4 steps per control interval of the requested grid: at least min_total_steps in all, and a
+/// multiple of the path rows' stride (pathRowStride) that this many steps need.
+int stepsPerInterval(const PlanOptions& o) {
+  const int spi = (o.min_total_steps + o.nodes - 2) / (o.nodes - 1);
+  const int k = (spi + kMaxRowStepsPerInterval - 1) / kMaxRowStepsPerInterval;
+  return k * ((spi + k - 1) / k);
+}
 
 /// Scaled optimality and constraint tolerances of a stage whose point only starts another one
 /// (the coarse solve, a wind continuation step): 1e-5 is 0.1 m of position and 1e-6 rad of gamma.
@@ -394,6 +421,7 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   Polished out;
   TranscriptionOptions to = transcriptionOptions(c.options, steps_per_interval);
   to.margins = false;
+  to.path_row_stride = 1;  // the grid a plan is returned on: a row at every step
   out.nlp = std::make_unique<MultipleShooting>(c.model, c.scenario, to);
   const Trajectory seed = solved.nlp->trajectory(solved.solver.z);
   out.z = out.nlp->encode(solved.nlp->schedule(solved.solver.z), solved.nlp->finalTime(solved.solver.z), &seed);

@@ -61,6 +61,10 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
                                 ") must divide the steps per control interval (" + std::to_string(steps_) + ")");
   if (opt_.path_rows == PathRows::kIntervalEnvelope && seg_steps_ != steps_)
     throw std::invalid_argument("interval envelopes need one shooting segment per control interval");
+  stride_ = opt_.path_rows == PathRows::kEveryStep ? opt_.path_row_stride : 1;
+  if (stride_ < 1 || seg_steps_ % stride_ != 0)
+    throw std::invalid_argument("the path row stride (" + std::to_string(opt_.path_row_stride) +
+                                ") must divide the steps per segment (" + std::to_string(seg_steps_) + ")");
   per_interval_ = steps_ / seg_steps_;
   const int N = intervals();
   segments_ = N * per_interval_;
@@ -113,7 +117,7 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
   row_path_ = row_terminal_ + 5;
   int intermediate = 0, at_nodes = 0;
   if (every_step) {
-    intermediate = segments_ * (seg_steps_ - 1) * static_cast<int>(row_constraints_.size());
+    intermediate = segments_ * rowSteps() * static_cast<int>(row_constraints_.size());
     at_nodes = segments_ * static_cast<int>(node_constraints_.size());
   } else {
     for (int c = 0; c < static_cast<int>(pcs.size()); ++c) {
@@ -130,7 +134,7 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
   if (every_step) {
     int r = row_path_;
     for (int s = 0; s < segments_; ++s)
-      for (int j = 1; j < seg_steps_; ++j)
+      for (int q = 1; q <= rowSteps(); ++q)
         for (int c : row_constraints_) {
           c_lo_(r) = lowerOf(pcs[c]) / pcs[c].scale;
           c_hi_(r++) = upperOf(pcs[c]) / pcs[c].scale;
@@ -182,7 +186,7 @@ void MultipleShooting::buildPattern() {
     }
   for (int k = 0; k < 5; ++k) jac_.add(row_terminal_ + k, stateCol(segments_) + kTerminalStateIndex[k]);
   const int per_segment = opt_.path_rows == PathRows::kEveryStep
-                              ? (seg_steps_ - 1) * static_cast<int>(row_constraints_.size())
+                              ? rowSteps() * static_cast<int>(row_constraints_.size())
                               : static_cast<int>(envelope_rows_.size());
   for (int s = 0; s < segments_; ++s)
     for (int k = 0; k < per_segment; ++k) addLocal(row_path_ + s * per_segment + k, s);
@@ -327,7 +331,7 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
   int r = row_path_;
   if (opt_.path_rows == PathRows::kEveryStep) {
     for (int s = 0; s < segments_; ++s)
-      for (int j = 1; j < S; ++j)
+      for (int j = stride_; j < S; j += stride_)
         for (int ci : row_constraints_) {
           const PathConstraint& c = pcs[ci];
           const ConstraintValue g = constraints_.evaluate(c, rollouts_[s].x[j], rollouts_[s].u[j], derivatives);
@@ -398,8 +402,8 @@ LocalRow MultipleShooting::localLagrangianGradient(int s, const LocalVector& w, 
   for (int a = 0; a < kStateDim; ++a) g += (lambda(kStateDim * s + a) / scales_.state(a)) * ro.S[S].row(a);
   const std::vector<PathConstraint>& pcs = constraints_.constraints();
   const Eigen::Matrix<double, 1, kControlDim> cs = scales_.control.transpose();
-  int r = row_path_ + s * (S - 1) * nc;
-  for (int j = 1; j < S; ++j) {
+  int r = pathRow(s, 1);
+  for (int j = stride_; j < S; j += stride_) {
     const double f = gr.fraction(j);
     for (int ci : row_constraints_) {
       const double mu = lambda(r++);
@@ -553,14 +557,14 @@ Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, c
         l.segment(from.row_path_, from.row_node_path_ - from.row_path_);
     return out;
   }
-  const int nc = static_cast<int>(row_constraints_.size()), S = seg_steps_, Sf = from.seg_steps_;
-  if (Sf < 2) return out;  // the other has no intermediate rows
+  // Row step q of R + 1 intervals of a segment sits at the fraction q / (R + 1) of it.
+  const int nc = static_cast<int>(row_constraints_.size()), R = rowSteps(), Rf = from.rowSteps();
+  if (Rf < 1) return out;  // the other has no intermediate rows
   for (int s = 0; s < segments_; ++s)
-    for (int j = 1; j < S; ++j) {
-      const int jf = std::clamp(static_cast<int>(std::lround(double(j) * Sf / S)), 1, Sf - 1);
+    for (int q = 1; q <= R; ++q) {
+      const int qf = std::clamp(static_cast<int>(std::lround(double(q) * (Rf + 1) / (R + 1))), 1, Rf);
       for (int c = 0; c < nc; ++c)
-        out(row_path_ + (s * (S - 1) + (j - 1)) * nc + c) =
-            l(from.row_path_ + (s * (Sf - 1) + (jf - 1)) * nc + c) * double(Sf) / S;
+        out(pathRow(s, q) + c) = l(from.pathRow(s, qf) + c) * double(Rf + 1) / (R + 1);
     }
   return out;
 }
@@ -579,14 +583,14 @@ void MultipleShooting::forEachTimedEntry(double t_f, F f) const {
   for (int s = 0; s < segments_; ++s)
     for (int a = 0; a < kStateDim; ++a) f(true, kStateDim * s + a, kKindDefect + a, (s + 1) * S * h, 1.0);
   for (int k = 0; k < 5; ++k) f(true, row_terminal_ + k, kKindTerminal + k, t_f, 1.0);
-  for (int s = 0; s < segments_; ++s)
-    for (int j = 1; j < S; ++j)
+  for (int s = 0; s < segments_; ++s)  // a row per stride_ steps: its multiplier over stride_ h of time
+    for (int p = 1; p <= rowSteps(); ++p)
       for (int q = 0; q < nc; ++q)
-        f(true, row_path_ + (s * (S - 1) + (j - 1)) * nc + q, kKindPath + row_constraints_[q], (s * S + j) * h, h);
+        f(true, pathRow(s, p) + q, kKindPath + row_constraints_[q], (s * S + p * stride_) * h, stride_ * h);
   for (int k = 1; k <= segments_; ++k)
     for (std::size_t q = 0; q < node_constraints_.size(); ++q)
       f(true, row_node_path_ + (k - 1) * static_cast<int>(node_constraints_.size()) + static_cast<int>(q),
-        kKindPath + node_constraints_[q], k * S * h, h);
+        kKindPath + node_constraints_[q], k * S * h, stride_ * h);
   for (int i = 0; i < nodes_; ++i)
     for (int a = 0; a < kControlDim; ++a) f(false, controlCol(i) + a, kKindControl + a, i * interval, interval);
   f(false, timeCol(), kKindFinalTime, t_f, 1.0);
@@ -630,10 +634,10 @@ bool MultipleShooting::readMultipliers(const TimedMultipliers& m, double final_t
 std::vector<int> MultipleShooting::rowGroups() const {
   std::vector<int> g(m_, -1);
   if (opt_.path_rows != PathRows::kEveryStep) return g;
-  const int nc = static_cast<int>(row_constraints_.size()), S = seg_steps_;
+  const int nc = static_cast<int>(row_constraints_.size());
   for (int s = 0; s < segments_; ++s)
-    for (int j = 1; j < S; ++j)
-      for (int c = 0; c < nc; ++c) g[row_path_ + (s * (S - 1) + (j - 1)) * nc + c] = s * nc + c;
+    for (int q = 1; q <= rowSteps(); ++q)
+      for (int c = 0; c < nc; ++c) g[pathRow(s, q) + c] = s * nc + c;
   return g;
 }
 
