@@ -50,7 +50,18 @@ struct DerivativeCase {
   int steps_per_segment;  ///< 0: a segment per control interval
   PathRows rows;
   int path_row_stride = 1;
+  bool some_rows = false;  ///< leave every other (segment, constraint) pair's rows out
 };
+
+/// TranscriptionOptions::segment_rows with every other (segment, constraint) pair left out.
+std::vector<char> alternateRows(const Scenario& sc, const TranscriptionOptions& to) {
+  const int nc = static_cast<int>(PathConstraintSet(sc, test::modelFor(sc)).constraints().size());
+  const int segments = (to.nodes - 1) * (to.steps_per_segment > 0 ? to.steps_per_interval / to.steps_per_segment : 1);
+  std::vector<char> rows(static_cast<std::size_t>(segments) * nc);
+  for (int s = 0; s < segments; ++s)
+    for (int c = 0; c < nc; ++c) rows[s * nc + c] = (s + c) % 2;
+  return rows;
+}
 
 class TranscriptionDerivatives : public ::testing::TestWithParam<DerivativeCase> {};
 
@@ -63,6 +74,7 @@ TEST_P(TranscriptionDerivatives, JacobianInsideThePatternAndMatchingFiniteDiffer
   to.steps_per_segment = GetParam().steps_per_segment;
   to.path_rows = GetParam().rows;
   to.path_row_stride = GetParam().path_row_stride;
+  if (GetParam().some_rows) to.segment_rows = alternateRows(test::scenarios().get(GetParam().scenario), to);
   Fixture f(GetParam().scenario, to, 3000.0, 3);
   NlpData d = f.nlp.createData();
   f.nlp.evaluate(f.z, true, d);
@@ -99,6 +111,7 @@ TEST_P(TranscriptionDerivatives, HessianMatchesDifferencesOfTheGradient) {
   to.steps_per_interval = 4;
   to.steps_per_segment = GetParam().steps_per_segment;
   to.path_row_stride = GetParam().path_row_stride;
+  if (GetParam().some_rows) to.segment_rows = alternateRows(test::scenarios().get(GetParam().scenario), to);
   Fixture f(GetParam().scenario, to, 3000.0, 5);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
@@ -137,6 +150,8 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionDerivatives,
                                            DerivativeCase{"case1_free_gamma", 0, PathRows::kEveryStep},
                                            DerivativeCase{"case2", 0, PathRows::kEveryStep, 2},
                                            DerivativeCase{"case2_power", 0, PathRows::kEveryStep, 4},
+                                           DerivativeCase{"case2_power", 0, PathRows::kEveryStep, 2, true},
+                                           DerivativeCase{"case4", 2, PathRows::kEveryStep, 1, true},
                                            DerivativeCase{"case2", 0, PathRows::kIntervalEnvelope}));
 
 // The transcription's rows are the constraint set's at every step: the state bounds as variable
@@ -206,6 +221,92 @@ TEST(Transcription, StridedPathRowsAreTheEveryStepRowsAtThoseSteps) {
   EXPECT_THROW(MultipleShooting(m, sc, st), std::invalid_argument);
   st.path_row_stride = 0;
   EXPECT_THROW(MultipleShooting(m, sc, st), std::invalid_argument);
+}
+
+// Rows left out of segments (segment_rows): the other rows are the full transcription's, in its
+// order; multipliers carried over give the left-out rows nothing, and the left-out rows read
+// back from the timed multipliers as zeros. An empty mask keeps every row; a mask of the wrong
+// size, or for interval envelopes, is refused.
+TEST(Transcription, RowsLeftOutOfASegmentAreTheOtherRowsWithoutThem) {
+  const Scenario& sc = test::scenarios().get("case2");
+  const AirshipDynamics m = test::modelFor(sc).forOptimization();
+  TranscriptionOptions to;
+  to.nodes = 4;
+  to.steps_per_interval = 4;
+  MultipleShooting full(m, sc, to);
+  TranscriptionOptions lo = to;
+  lo.segment_rows = alternateRows(sc, to);
+  MultipleShooting some(m, sc, lo);
+  EXPECT_TRUE(full.allPathRows());
+  EXPECT_FALSE(some.allPathRows());
+  const int nc = static_cast<int>(full.constraints().constraints().size());
+  int left = 0;
+  for (char k : lo.segment_rows) left += !k;
+  EXPECT_EQ(full.numConstraints() - some.numConstraints(), 3 * left);  // 3 intermediate steps per segment
+  const InitialGuess g = guidanceGuess(m, sc);
+  const Eigen::VectorXd z = full.encode(g.controls, 3000.0, &g.flown);
+  NlpData df = full.createData(false), ds = some.createData(false);
+  full.evaluate(z, false, df);
+  some.evaluate(z, false, ds);
+  const int path = 3 * 6 + 5;
+  EXPECT_EQ(ds.constraints.head(path), df.constraints.head(path));
+  int r = path;
+  for (int s = 0; s < 3; ++s)
+    for (int q = 0; q < 3; ++q)
+      for (int c = 0; c < nc; ++c)
+        if (lo.segment_rows[s * nc + c]) {
+          EXPECT_EQ(ds.constraints(r), df.constraints(path + (s * 3 + q) * nc + c)) << s << ", " << q << ", " << c;
+          ++r;
+        }
+  const int node_rows = some.numConstraints() - r;
+  EXPECT_EQ(ds.constraints.tail(node_rows), df.constraints.tail(node_rows));
+
+  Eigen::VectorXd ones = Eigen::VectorXd::Ones(full.numConstraints());
+  const Eigen::VectorXd down = some.mapMultipliers(full, ones);
+  EXPECT_EQ(down, Eigen::VectorXd::Ones(some.numConstraints()));
+  const Eigen::VectorXd up = full.mapMultipliers(some, down);
+  for (int s = 0; s < 3; ++s)
+    for (int q = 0; q < 3; ++q)
+      for (int c = 0; c < nc; ++c)
+        EXPECT_EQ(up(path + (s * 3 + q) * nc + c), lo.segment_rows[s * nc + c] ? 1.0 : 0.0) << s << ", " << c;
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(some.numVariables());
+  Eigen::VectorXd back, bl, bu;
+  ASSERT_TRUE(full.readMultipliers(some.timedMultipliers(z, down, none, none), 3000.0, back, bl, bu));
+  EXPECT_EQ(back, up);
+
+  lo.segment_rows.pop_back();
+  EXPECT_THROW(MultipleShooting(m, sc, lo), std::invalid_argument);
+  lo.segment_rows = alternateRows(sc, to);
+  lo.path_rows = PathRows::kIntervalEnvelope;
+  EXPECT_THROW(MultipleShooting(m, sc, lo), std::invalid_argument);
+}
+
+// nearPathRows marks the (segment, constraint) pairs a trajectory comes within the distance of a
+// bound: the calm-air guess starts on the ground (altitude, first segment only) and never comes
+// near the airspace's bounds; segments the trajectory does not reach, or one without controls,
+// keep every row.
+TEST(Transcription, NearPathRowsMarksTheConstraintsATrajectoryComesCloseTo) {
+  const Scenario& sc = test::scenarios().get("case1");
+  const AirshipDynamics m = test::modelFor(sc).forOptimization();
+  const PathConstraintSet set(sc, m);
+  const InitialGuess g = guidanceGuess(m, sc);
+  const double tf = g.flown.time_s.back();
+  const int segments = 10, nc = static_cast<int>(set.constraints().size());
+  const std::vector<char> near = nearPathRows(set, g.flown, segments, tf, 1.0);
+  ASSERT_EQ(near.size(), static_cast<std::size_t>(segments * nc));
+  for (int c = 0; c < nc; ++c) {
+    const PathQuantity q = set.constraints()[c].quantity;
+    if (q == PathQuantity::kAltitude) EXPECT_TRUE(near[c]) << "the ground, at the start";
+    if (q == PathQuantity::kAltitude) EXPECT_FALSE(near[4 * nc + c]) << "mid-flight, far above the ground";
+    for (int s = 0; s < segments; ++s)
+      if (q == PathQuantity::kNorth || q == PathQuantity::kEast || q == PathQuantity::kClimbRate)
+        EXPECT_FALSE(near[s * nc + c]) << s;
+  }
+  const std::vector<char> longer = nearPathRows(set, g.flown, segments, 2.0 * tf, 1.0);
+  for (int c = 0; c < nc; ++c) EXPECT_TRUE(longer[(segments - 1) * nc + c]) << "beyond the trajectory";
+  Trajectory bare = g.flown;
+  bare.controls.clear();
+  for (char k : nearPathRows(set, bare, segments, tf, 1.0)) EXPECT_TRUE(k);
 }
 
 TEST(TimedMultipliers, InterpolateHoldBeyondTheEndsAndShiftTheClock) {

@@ -263,11 +263,23 @@ TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
   EXPECT_EQ(stages.front(), "wind_0");                                         // the remainder in its own wind
   EXPECT_NE(std::find(stages.begin(), stages.end(), "wind_1"), stages.end());  // the new wind reached
   EXPECT_TRUE(r.trajectory.states.front().isApprox(from));
-  // In the same wind the warm start goes straight to the requested grid.
+  // In the same wind the warm start goes straight to the requested grid. Far from this wind's
+  // solution, its solve with the path rows the start keeps far from their bounds left out
+  // ("solve_screened") ends near one of them, and the requested grid is solved again from there
+  // with every row ("solve").
   po.warm_start->wind = stronger.environment().wind;
   const PlanResult same = planAscent(stronger, sc, po);
-  ASSERT_FALSE(same.stages.empty());
-  EXPECT_EQ(same.stages.front().name, "solve");
+  ASSERT_TRUE(same.success) << same.message;
+  ASSERT_GE(same.stages.size(), 2u);
+  const std::string summary = stagesSummary(same.stages);
+  for (const StageReport& s : same.stages)
+    EXPECT_TRUE(s.name == "solve" || s.name == "solve_screened" || s.name == "refine") << summary;
+  const auto screened = std::find_if(same.stages.begin(), same.stages.end(),
+                                     [](const StageReport& s) { return s.name == "solve_screened"; });
+  ASSERT_NE(screened, same.stages.end()) << summary;
+  ASSERT_NE(screened + 1, same.stages.end()) << summary;
+  EXPECT_EQ((screened + 1)->name, "solve") << summary;
+  EXPECT_EQ((screened + 1)->status, "CONVERGED") << summary;
 }
 
 // Mid-flight replans into jets 30 % and 60 % stronger than their plan's, 5 km up, where the

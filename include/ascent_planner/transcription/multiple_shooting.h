@@ -40,11 +40,23 @@ struct TranscriptionOptions {
   /// kEveryStep only: the intermediate path rows at every `path_row_stride`-th RK4 step of each
   /// segment (divides the segment's steps; 1: at every step). The nodes keep theirs either way.
   int path_row_stride = 1;
+  /// kEveryStep only: whether path constraint c has its intermediate rows in shooting segment s,
+  /// at [s * constraints + c] (nearPathRows); empty: every constraint in every segment. A
+  /// constraint left out of a segment is not seen there by the solver (its node bounds and node
+  /// rows stay): for a grid started near a known solution, with the constraint far from its bounds.
+  std::vector<char> segment_rows;
   double envelope_sharpness = 200.0;  ///< KS sharpness in scaled units (kIntervalEnvelope only)
   /// Keep each path constraint PathConstraint::margin inside its bounds (the optimization's
   /// grids); false: the bounds themselves (the grid a plan is returned on).
   bool margins = true;
 };
+
+/// For TranscriptionOptions::segment_rows: whether trajectory `tr` (on the clock of a grid of
+/// `segments` equal shooting segments over [0, final_time_s]) comes within `distance` scaled units
+/// (PathConstraint::scale, e.g. 1 km of altitude, 0.1 rad of gamma) of a bound of each path
+/// constraint in each segment; outside the trajectory's time span, true.
+std::vector<char> nearPathRows(const PathConstraintSet& set, const Trajectory& tr, int segments, double final_time_s,
+                               double distance);
 
 /// Decision vector z, three blocks:
 ///  - "controls": (Tr_i, alpha_i / alpha_max, phi_i / phi_max) at control nodes i = 0..N;
@@ -113,6 +125,8 @@ class MultipleShooting final : public NlpProblem {
                        Eigen::VectorXd& upper) const;
   /// RK4 steps between two intermediate path rows (TranscriptionOptions::path_row_stride).
   int pathRowStride() const { return stride_; }
+  /// Whether every path constraint has its intermediate rows in every segment.
+  bool allPathRows() const { return opt_.segment_rows.empty(); }
   /// A group per row for the feasibility polish: the rows of one path constraint at the steps of
   /// one segment share a group (they are nearly dependent); -1 for every other row.
   std::vector<int> rowGroups() const;
@@ -128,10 +142,11 @@ class MultipleShooting final : public NlpProblem {
   int intervalOf(int segment) const { return segment / per_interval_; }
   /// Intermediate steps of a segment with path rows: j = stride_, 2 stride_, ... < seg_steps_.
   int rowSteps() const { return seg_steps_ / stride_ - 1; }
-  /// The first row of intermediate row step q (1-based, at RK4 step q stride_) of segment s.
-  int pathRow(int s, int q) const {
-    return row_path_ + (s * rowSteps() + (q - 1)) * static_cast<int>(row_constraints_.size());
-  }
+  /// The first row of intermediate row step q (1-based, at RK4 step q stride_) of segment s; its
+  /// rows follow in the order of seg_rows_[s].
+  int pathRow(int s, int q) const { return seg_row0_[s] + (q - 1) * static_cast<int>(seg_rows_[s].size()); }
+  /// The row of constraint c at row step q of segment s, or -1 when the segment has none of c.
+  int pathRow(int s, int q, int c) const;
   SegmentGrid grid(int segment) const;
   State nodeState(const Eigen::VectorXd& z, int node) const;
   /// Columns of a segment's local variables (-1 where x_0 is fixed).
@@ -154,7 +169,8 @@ class MultipleShooting final : public NlpProblem {
   Eigen::VectorXd z_lo_, z_hi_, c_lo_, c_hi_;
   SparsityPattern jac_, hess_;
   int row_terminal_ = 0, row_path_ = 0, row_node_path_ = 0;
-  std::vector<int> row_constraints_;   ///< path constraints with rows at intermediate steps (all of them)
+  std::vector<std::vector<int>> seg_rows_;  ///< per segment: the path constraints with intermediate rows
+  std::vector<int> seg_row0_;              ///< per segment: its first intermediate path row
   std::vector<int> node_constraints_;  ///< path constraints with rows at the shooting nodes (nonlinear ones)
   /// Envelope rows of each control interval: (constraint, side = +1 upper / -1 lower).
   struct EnvelopeRow {

@@ -198,6 +198,8 @@ struct StageLimits {
   /// The stage's point only starts another stage: kStart*Tolerance instead of the backend's
   /// defaults (SolverOptions).
   bool start_only = false;
+  /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
+  std::vector<char> segment_rows;
 };
 
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
@@ -206,8 +208,9 @@ struct StageLimits {
 PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& name, int steps_per_interval,
                        const WarmStart& start, const PhaseResult* earlier, const StageLimits& limits = {}) {
   PhaseResult out;
-  out.nlp =
-      std::make_unique<MultipleShooting>(c.optimizer, c.scenario, transcriptionOptions(c.options, steps_per_interval));
+  TranscriptionOptions to = transcriptionOptions(c.options, steps_per_interval);
+  to.segment_rows = limits.segment_rows;
+  out.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario, to);
   Eigen::VectorXd z0 = out.nlp->encode(start.controls, start.controls.endTime(), &start.states);
   if (earlier) {  // start the finer grid on its own defects
     try {
@@ -259,6 +262,48 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
   return out;
+}
+
+/// Scaled distance (PathConstraint::scale: 1 km of altitude, 10 m/s of speed, 1 m/s of climb
+/// rate, 10 km of airspace, 0.1 rad of gamma) from its bounds beyond which a path constraint's
+/// rows are left out of a segment of the requested grid when it starts near a solution (a coarse
+/// solve's, a previous plan's): there the solver could only hold them inactive, and each row
+/// costs its factorizations (the rows of a segment share its 13 variables and MUMPS eliminates
+/// them in one dense front). The solution must stay kScreenKeep of it away in those segments.
+constexpr double kScreenDistance = 1.0, kScreenKeep = 0.5;
+
+/// The requested grid's solve. From a start near a solution (`near`: a converged coarse solve or
+/// wind continuation, or a replan's previous plan) it leaves out of each segment the path
+/// constraints the start keeps kScreenDistance from their bounds (nearPathRows), and solves again
+/// with every row from that solution when the solution comes closer than kScreenKeep to a bound
+/// it left out, or from the start when that solve does not converge (the first stage is then
+/// reported as "solve_screened"). Measured: docs/BENCHMARKS.md "Rows left out".
+PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& start,
+                               const PhaseResult* coarse) {
+  const StageLimits all{kMaxStageIterations, -1, c.options.stage_time_limits.solve_s};
+  const bool near = (coarse != nullptr || c.options.warm_start.has_value()) && !start.states.empty() &&
+                    c.options.backend == SolverBackend::kIpopt;
+  if (!near) return solvePhase(c, solver, "solve", spi, start, coarse, all);
+  const PathConstraintSet set(c.scenario, c.optimizer);
+  const int segments = c.options.nodes - 1;  // a shooting segment per control interval
+  StageLimits screened = all;
+  screened.segment_rows = nearPathRows(set, start.states, segments, start.controls.endTime(), kScreenDistance);
+  if (std::all_of(screened.segment_rows.begin(), screened.segment_rows.end(), [](char k) { return k != 0; }))
+    return solvePhase(c, solver, "solve", spi, start, coarse, all);
+  PhaseResult first = solvePhase(c, solver, "solve", spi, start, coarse, screened);
+  const SolverResult& sr = first.solver;
+  if (sr.status == SolverStatus::kCancelled || c.stoppedByDeadline(sr.status)) return first;
+  bool again = !sr.converged();
+  if (!again) {
+    const std::vector<char> needed =
+        nearPathRows(set, first.nlp->trajectory(sr.z), segments, first.nlp->finalTime(sr.z), kScreenKeep);
+    for (std::size_t k = 0; k < needed.size() && !again; ++k) again = needed[k] && !screened.segment_rows[k];
+  }
+  if (!again) return first;
+  c.result.stages.back().name = "solve_screened";
+  if (!sr.converged()) return solvePhase(c, solver, "solve", spi, start, coarse, all);
+  const MultipleShooting& nf = *first.nlp;
+  return solvePhase(c, solver, "solve", spi, startFrom(nf.schedule(sr.z), nf.trajectory(sr.z)), &first, all);
 }
 
 /// Whether a coarse phase ended where the requested grid can start from: converged, or stopped
@@ -422,8 +467,14 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   TranscriptionOptions to = transcriptionOptions(c.options, steps_per_interval);
   to.margins = false;
   to.path_row_stride = 1;  // the grid a plan is returned on: a row at every step
-  out.nlp = std::make_unique<MultipleShooting>(c.model, c.scenario, to);
+  // The polish moves the solution by its defects on this grid (~1e-3 scaled and less): a path
+  // constraint the solution keeps kScreenDistance from its bounds in a segment needs no rows there
+  // (the verifier checks every one at every step either way).
   const Trajectory seed = solved.nlp->trajectory(solved.solver.z);
+  if (to.path_rows == PathRows::kEveryStep)
+    to.segment_rows = nearPathRows(PathConstraintSet(c.scenario, c.model), seed, solved.nlp->segments(),
+                                   solved.nlp->finalTime(solved.solver.z), kScreenDistance);
+  out.nlp = std::make_unique<MultipleShooting>(c.model, c.scenario, to);
   out.z = out.nlp->encode(solved.nlp->schedule(solved.solver.z), solved.nlp->finalTime(solved.solver.z), &seed);
   try {
     out.polish = polishFeasibility(*out.nlp, out.z, kPolishTolerance, PolishRows::kEqualities);
@@ -832,8 +883,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         start = startFrom(nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z));
       }
     }
-    PhaseResult solved = solvePhase(c, *solver, "solve", spi, start, coarse ? &*coarse : nullptr,
-                                    {kMaxStageIterations, -1, o.stage_time_limits.solve_s});
+    PhaseResult solved = solveRequestedGrid(c, *solver, spi, start, coarse ? &*coarse : nullptr);
     const SolverResult& sr = solved.solver;
     // Stopped by the stage's own limit, not by the plan's deadline: a solve that did not converge.
     const bool stage_limit = sr.status == SolverStatus::kTimeLimit && !c.stoppedByDeadline(sr.status);

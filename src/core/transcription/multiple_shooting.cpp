@@ -77,10 +77,16 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
       {"controls", 0, 3 * nodes_}, {"final_time", timeCol(), 1}, {"states", stateCol(1), kStateDim * segments_}};
   const std::vector<PathConstraint>& pcs = constraints_.constraints();
   const bool every_step = opt_.path_rows == PathRows::kEveryStep;
-  for (int c = 0; c < static_cast<int>(pcs.size()); ++c) {
-    row_constraints_.push_back(c);
+  const int nc = static_cast<int>(pcs.size());
+  if (!opt_.segment_rows.empty() &&
+      (!every_step || opt_.segment_rows.size() != static_cast<std::size_t>(segments_) * nc))
+    throw std::invalid_argument("segment_rows: one entry per segment and path constraint, every-step rows only");
+  seg_rows_.resize(segments_);
+  for (int s = 0; s < segments_; ++s)
+    for (int c = 0; c < nc; ++c)
+      if (opt_.segment_rows.empty() || opt_.segment_rows[s * nc + c]) seg_rows_[s].push_back(c);
+  for (int c = 0; c < nc; ++c)
     if (pcs[c].state_index < 0) node_constraints_.push_back(c);
-  }
 
   // Variable bounds: the control bounds of Eq. 26 (C_I,7-12) on the nodes (controls are linear
   // between nodes, so they hold at every step), a box on t_f, and on the node states a loose box
@@ -117,7 +123,10 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
   row_path_ = row_terminal_ + 5;
   int intermediate = 0, at_nodes = 0;
   if (every_step) {
-    intermediate = segments_ * rowSteps() * static_cast<int>(row_constraints_.size());
+    for (int s = 0; s < segments_; ++s) {
+      seg_row0_.push_back(row_path_ + intermediate);
+      intermediate += rowSteps() * static_cast<int>(seg_rows_[s].size());
+    }
     at_nodes = segments_ * static_cast<int>(node_constraints_.size());
   } else {
     for (int c = 0; c < static_cast<int>(pcs.size()); ++c) {
@@ -135,7 +144,7 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
     int r = row_path_;
     for (int s = 0; s < segments_; ++s)
       for (int q = 1; q <= rowSteps(); ++q)
-        for (int c : row_constraints_) {
+        for (int c : seg_rows_[s]) {
           c_lo_(r) = lowerOf(pcs[c]) / pcs[c].scale;
           c_hi_(r++) = upperOf(pcs[c]) / pcs[c].scale;
         }
@@ -149,6 +158,38 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
   }
   buildPattern();
   rollouts_.resize(segments_);
+}
+
+int MultipleShooting::pathRow(int s, int q, int c) const {
+  const std::vector<int>& cs = seg_rows_[s];
+  const auto it = std::find(cs.begin(), cs.end(), c);
+  return it == cs.end() ? -1 : pathRow(s, q) + static_cast<int>(it - cs.begin());
+}
+
+std::vector<char> nearPathRows(const PathConstraintSet& set, const Trajectory& tr, int segments, double final_time_s,
+                               double distance) {
+  const std::vector<PathConstraint>& pcs = set.constraints();
+  const int nc = static_cast<int>(pcs.size());
+  std::vector<char> near(static_cast<std::size_t>(segments) * nc, 0);
+  if (tr.controls.size() != tr.size() || !(final_time_s > 0.0)) return std::vector<char>(near.size(), 1);
+  std::vector<char> seen(segments, 0);
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    // The step belongs to the segments it bounds (a node to both of its neighbours).
+    const double u = tr.time_s[k] / final_time_s * segments;
+    const int lo = static_cast<int>(std::floor(u - 1e-9)), hi = static_cast<int>(std::floor(u + 1e-9));
+    for (int s = std::max(lo, 0); s <= std::min(hi, segments - 1); ++s) {
+      seen[s] = 1;
+      for (int c = 0; c < nc; ++c) {
+        const PathConstraint& pc = pcs[c];
+        const double g = set.evaluate(pc, tr.states[k], tr.controls[k], false).value;
+        if (!std::isfinite(g) || g - pc.lower <= distance * pc.scale || pc.upper - g <= distance * pc.scale)
+          near[s * nc + c] = 1;
+      }
+    }
+  }
+  for (int s = 0; s < segments; ++s)
+    if (!seen[s]) std::fill(near.begin() + s * nc, near.begin() + (s + 1) * nc, 1);
+  return near;
 }
 
 SegmentGrid MultipleShooting::grid(int s) const {
@@ -185,11 +226,12 @@ void MultipleShooting::buildPattern() {
       jac_.add(kStateDim * s + a, stateCol(s + 1) + a);
     }
   for (int k = 0; k < 5; ++k) jac_.add(row_terminal_ + k, stateCol(segments_) + kTerminalStateIndex[k]);
-  const int per_segment = opt_.path_rows == PathRows::kEveryStep
-                              ? rowSteps() * static_cast<int>(row_constraints_.size())
-                              : static_cast<int>(envelope_rows_.size());
-  for (int s = 0; s < segments_; ++s)
-    for (int k = 0; k < per_segment; ++k) addLocal(row_path_ + s * per_segment + k, s);
+  for (int s = 0, r = row_path_; s < segments_; ++s) {
+    const int per_segment = opt_.path_rows == PathRows::kEveryStep
+                                ? rowSteps() * static_cast<int>(seg_rows_[s].size())
+                                : static_cast<int>(envelope_rows_.size());
+    for (int k = 0; k < per_segment; ++k) addLocal(r++, s);
+  }
   const std::vector<PathConstraint>& pcs = constraints_.constraints();
   int r = row_node_path_;
   for (int k = 1; k <= segments_ && opt_.path_rows == PathRows::kEveryStep; ++k)
@@ -332,7 +374,7 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
   if (opt_.path_rows == PathRows::kEveryStep) {
     for (int s = 0; s < segments_; ++s)
       for (int j = stride_; j < S; j += stride_)
-        for (int ci : row_constraints_) {
+        for (int ci : seg_rows_[s]) {
           const PathConstraint& c = pcs[ci];
           const ConstraintValue g = constraints_.evaluate(c, rollouts_[s].x[j], rollouts_[s].u[j], derivatives);
           d.constraints(r++) = g.value / c.scale;
@@ -391,7 +433,7 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
 
 LocalRow MultipleShooting::localLagrangianGradient(int s, const LocalVector& w, const Eigen::VectorXd& lambda,
                                                    IntervalRollout& ro) const {
-  const int S = seg_steps_, nc = static_cast<int>(row_constraints_.size());
+  const int S = seg_steps_;
   const State x0 = w.head<kStateDim>().cwiseProduct(scales_.state);
   const Control ua = w.segment<kControlDim>(kLocalControlA).cwiseProduct(scales_.control);
   const Control ub = w.segment<kControlDim>(kLocalControlB).cwiseProduct(scales_.control);
@@ -405,7 +447,7 @@ LocalRow MultipleShooting::localLagrangianGradient(int s, const LocalVector& w, 
   int r = pathRow(s, 1);
   for (int j = stride_; j < S; j += stride_) {
     const double f = gr.fraction(j);
-    for (int ci : row_constraints_) {
+    for (int ci : seg_rows_[s]) {
       const double mu = lambda(r++);
       if (mu == 0.0) continue;
       const PathConstraint& c = pcs[ci];
@@ -547,7 +589,7 @@ Eigen::VectorXd MultipleShooting::encode(const ControlSchedule& controls, double
 
 Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, const Eigen::VectorXd& l) const {
   if (from.segments_ != segments_ || from.nodes_ != nodes_ || from.opt_.path_rows != opt_.path_rows ||
-      from.row_constraints_.size() != row_constraints_.size() || l.size() != from.m_)
+      from.constraints_.constraints().size() != constraints_.constraints().size() || l.size() != from.m_)
     throw std::invalid_argument("mapMultipliers: the transcriptions differ in layout");
   Eigen::VectorXd out = Eigen::VectorXd::Zero(m_);
   out.head(row_path_) = l.head(from.row_path_);  // defects and terminal rows
@@ -558,13 +600,17 @@ Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, c
     return out;
   }
   // Row step q of R + 1 intervals of a segment sits at the fraction q / (R + 1) of it.
-  const int nc = static_cast<int>(row_constraints_.size()), R = rowSteps(), Rf = from.rowSteps();
+  // Row step q of R + 1 intervals of a segment sits at the fraction q / (R + 1) of it; a
+  // constraint the other grid leaves out of the segment starts at 0.
+  const int R = rowSteps(), Rf = from.rowSteps();
   if (Rf < 1) return out;  // the other has no intermediate rows
   for (int s = 0; s < segments_; ++s)
     for (int q = 1; q <= R; ++q) {
       const int qf = std::clamp(static_cast<int>(std::lround(double(q) * (Rf + 1) / (R + 1))), 1, Rf);
-      for (int c = 0; c < nc; ++c)
-        out(pathRow(s, q) + c) = l(from.pathRow(s, qf) + c) * double(Rf + 1) / (R + 1);
+      for (std::size_t k = 0; k < seg_rows_[s].size(); ++k) {
+        const int rf = from.pathRow(s, qf, seg_rows_[s][k]);
+        if (rf >= 0) out(pathRow(s, q) + static_cast<int>(k)) = l(rf) * double(Rf + 1) / (R + 1);
+      }
     }
   return out;
 }
@@ -578,15 +624,16 @@ constexpr int kKindDefect = 0, kKindTerminal = 100, kKindPath = 200, kKindContro
 
 template <typename F>
 void MultipleShooting::forEachTimedEntry(double t_f, F f) const {
-  const int S = seg_steps_, nc = static_cast<int>(row_constraints_.size());
+  const int S = seg_steps_;
   const double h = t_f / totalSteps(), interval = t_f / intervals();
   for (int s = 0; s < segments_; ++s)
     for (int a = 0; a < kStateDim; ++a) f(true, kStateDim * s + a, kKindDefect + a, (s + 1) * S * h, 1.0);
   for (int k = 0; k < 5; ++k) f(true, row_terminal_ + k, kKindTerminal + k, t_f, 1.0);
   for (int s = 0; s < segments_; ++s)  // a row per stride_ steps: its multiplier over stride_ h of time
     for (int p = 1; p <= rowSteps(); ++p)
-      for (int q = 0; q < nc; ++q)
-        f(true, pathRow(s, p) + q, kKindPath + row_constraints_[q], (s * S + p * stride_) * h, stride_ * h);
+      for (std::size_t q = 0; q < seg_rows_[s].size(); ++q)
+        f(true, pathRow(s, p) + static_cast<int>(q), kKindPath + seg_rows_[s][q], (s * S + p * stride_) * h,
+          stride_ * h);
   for (int k = 1; k <= segments_; ++k)
     for (std::size_t q = 0; q < node_constraints_.size(); ++q)
       f(true, row_node_path_ + (k - 1) * static_cast<int>(node_constraints_.size()) + static_cast<int>(q),
@@ -610,6 +657,14 @@ TimedMultipliers MultipleShooting::timedMultipliers(const Eigen::VectorXd& z, co
       TimedMultipliers::add(m.upper, kind, t, upper(i) / unit);
     }
   });
+  // A constraint left out of a segment (segment_rows) had no multiplier there: zeros, so that
+  // the series does not interpolate across the segment.
+  const double h = finalTime(z) / totalSteps();
+  for (int s = 0; s < segments_ && !allPathRows(); ++s)
+    for (int c = 0; c < static_cast<int>(constraints_.constraints().size()); ++c)
+      if (pathRow(s, 1, c) < 0)
+        for (int p = 1; p <= rowSteps(); ++p)
+          TimedMultipliers::add(m.rows, kKindPath + c, (s * seg_steps_ + p * stride_) * h, 0.0);
   m.sortByTime();  // a path constraint's node rows come after its intermediate ones
   return m;
 }
@@ -634,10 +689,11 @@ bool MultipleShooting::readMultipliers(const TimedMultipliers& m, double final_t
 std::vector<int> MultipleShooting::rowGroups() const {
   std::vector<int> g(m_, -1);
   if (opt_.path_rows != PathRows::kEveryStep) return g;
-  const int nc = static_cast<int>(row_constraints_.size());
+  const int nc = static_cast<int>(constraints_.constraints().size());
   for (int s = 0; s < segments_; ++s)
     for (int q = 1; q <= rowSteps(); ++q)
-      for (int c = 0; c < nc; ++c) g[pathRow(s, q) + c] = s * nc + c;
+      for (std::size_t k = 0; k < seg_rows_[s].size(); ++k)
+        g[pathRow(s, q) + static_cast<int>(k)] = s * nc + seg_rows_[s][k];
   return g;
 }
 
