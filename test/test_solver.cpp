@@ -150,7 +150,6 @@ TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
   EXPECT_LE(r.final_time_s, c2.final_time_s);
 }
 
-
 // A grid four times finer than the default (100 RK4 steps per control interval) has its path rows
 // at every 4th step, as dense as the default grid's: it converges to the default grid's ascent
 // (with a row at every step it ended at a 10.8 h flight that failed the verification), and the

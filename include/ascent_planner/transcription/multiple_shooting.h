@@ -170,8 +170,8 @@ class MultipleShooting final : public NlpProblem {
   SparsityPattern jac_, hess_;
   int row_terminal_ = 0, row_path_ = 0, row_node_path_ = 0;
   std::vector<std::vector<int>> seg_rows_;  ///< per segment: the path constraints with intermediate rows
-  std::vector<int> seg_row0_;              ///< per segment: its first intermediate path row
-  std::vector<int> node_constraints_;  ///< path constraints with rows at the shooting nodes (nonlinear ones)
+  std::vector<int> seg_row0_;               ///< per segment: its first intermediate path row
+  std::vector<int> node_constraints_;       ///< path constraints with rows at the shooting nodes (nonlinear ones)
   /// Envelope rows of each control interval: (constraint, side = +1 upper / -1 lower).
   struct EnvelopeRow {
     int constraint;

@@ -227,9 +227,8 @@ void MultipleShooting::buildPattern() {
     }
   for (int k = 0; k < 5; ++k) jac_.add(row_terminal_ + k, stateCol(segments_) + kTerminalStateIndex[k]);
   for (int s = 0, r = row_path_; s < segments_; ++s) {
-    const int per_segment = opt_.path_rows == PathRows::kEveryStep
-                                ? rowSteps() * static_cast<int>(seg_rows_[s].size())
-                                : static_cast<int>(envelope_rows_.size());
+    const int per_segment = opt_.path_rows == PathRows::kEveryStep ? rowSteps() * static_cast<int>(seg_rows_[s].size())
+                                                                   : static_cast<int>(envelope_rows_.size());
     for (int k = 0; k < per_segment; ++k) addLocal(r++, s);
   }
   const std::vector<PathConstraint>& pcs = constraints_.constraints();
