@@ -276,8 +276,9 @@ constexpr double kScreenDistance = 1.0, kScreenKeep = 0.5;
 /// wind continuation, or a replan's previous plan) it leaves out of each segment the path
 /// constraints the start keeps kScreenDistance from their bounds (nearPathRows), and solves again
 /// with every row from that solution when the solution comes closer than kScreenKeep to a bound
-/// it left out, or from the start when that solve does not converge (the first stage is then
-/// reported as "solve_screened"). Measured: docs/BENCHMARKS.md "Rows left out".
+/// it left out, or from the start when that solve does not converge (but not after its own time
+/// limit, StageTimeLimits::solve_s, nor the plan's); the first stage is then reported as
+/// "solve_screened". Measured: docs/BENCHMARKS.md "Rows left out".
 PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& start,
                                const PhaseResult* coarse) {
   const StageLimits all{kMaxStageIterations, -1, c.options.stage_time_limits.solve_s};
@@ -285,14 +286,14 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
                     c.options.backend == SolverBackend::kIpopt;
   if (!near) return solvePhase(c, solver, "solve", spi, start, coarse, all);
   const PathConstraintSet set(c.scenario, c.optimizer);
-  const int segments = c.options.nodes - 1;  // a shooting segment per control interval
+  const int segments = c.options.nodes - 1;  // transcriptionOptions: a shooting segment per control interval
   StageLimits screened = all;
   screened.segment_rows = nearPathRows(set, start.states, segments, start.controls.endTime(), kScreenDistance);
   if (std::all_of(screened.segment_rows.begin(), screened.segment_rows.end(), [](char k) { return k != 0; }))
     return solvePhase(c, solver, "solve", spi, start, coarse, all);
   PhaseResult first = solvePhase(c, solver, "solve", spi, start, coarse, screened);
   const SolverResult& sr = first.solver;
-  if (sr.status == SolverStatus::kCancelled || c.stoppedByDeadline(sr.status)) return first;
+  if (sr.status == SolverStatus::kCancelled || sr.status == SolverStatus::kTimeLimit) return first;
   bool again = !sr.converged();
   if (!again) {
     const std::vector<char> needed =
