@@ -152,6 +152,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionDerivatives,
                                            DerivativeCase{"case2_power", 0, PathRows::kEveryStep, 4},
                                            DerivativeCase{"case2_power", 0, PathRows::kEveryStep, 2, true},
                                            DerivativeCase{"case4", 2, PathRows::kEveryStep, 1, true},
+                                           DerivativeCase{"case1", 0, PathRows::kEveryStep, 1, true},
                                            DerivativeCase{"case2", 0, PathRows::kIntervalEnvelope}));
 
 // The transcription's rows are the constraint set's at every step: the state bounds as variable
@@ -177,6 +178,16 @@ TEST(Transcription, EveryStepRowsAndNodeBoundsAreTheConstraintSet) {
   EXPECT_NEAR(MultipleShooting(m, sc, exact).variableUpper()(x1 + kGamma) * 0.1, sc.bounds.gamma_max_rad, 1e-12);
 }
 
+/// `nlp` at the guidance-law guess's controls and flight over 3000 s: the point and its row values.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> rowsAtGuess(MultipleShooting& nlp, const AirshipDynamics& m,
+                                                        const Scenario& sc) {
+  const InitialGuess g = guidanceGuess(m, sc);
+  const Eigen::VectorXd z = nlp.encode(g.controls, 3000.0, &g.flown);
+  NlpData d = nlp.createData(false);
+  nlp.evaluate(z, false, d);
+  return {z, d.constraints};
+}
+
 // Path rows at every k-th step: the same rows as at every step, at those steps only (the
 // shooting nodes keep their bounds and rows); a stride that does not divide a segment is refused.
 TEST(Transcription, StridedPathRowsAreTheEveryStepRowsAtThoseSteps) {
@@ -196,26 +207,26 @@ TEST(Transcription, StridedPathRowsAreTheEveryStepRowsAtThoseSteps) {
   EXPECT_EQ(strided.numConstraints(), 18 + 5 + 3 * 1 * nc + node_rows);  // one row step (step 3) per interval
   EXPECT_EQ(strided.variableLower(), every.variableLower());
   EXPECT_EQ(strided.variableUpper(), every.variableUpper());
-  const InitialGuess g = guidanceGuess(m, sc);
-  const Eigen::VectorXd z = every.encode(g.controls, 3000.0, &g.flown);
-  ASSERT_EQ(strided.encode(g.controls, 3000.0, &g.flown), z);
-  NlpData de = every.createData(false), ds = strided.createData(false);
-  every.evaluate(z, false, de);
-  strided.evaluate(z, false, ds);
+  const auto [z, ce] = rowsAtGuess(every, m, sc);
+  const auto [zs, cs] = rowsAtGuess(strided, m, sc);
+  ASSERT_EQ(zs, z);
   const int path = 18 + 5;
-  EXPECT_EQ(ds.constraints.head(path), de.constraints.head(path));  // defects and terminal rows
-  for (int i = 0; i < 3; ++i)  // interval i's row step is every-step row step 3 (the third of five)
-    for (int c = 0; c < nc; ++c)
-      EXPECT_EQ(ds.constraints(path + i * nc + c), de.constraints(path + (i * 5 + 2) * nc + c)) << i << ", " << c;
-  EXPECT_EQ(ds.constraints.tail(node_rows), de.constraints.tail(node_rows));
+  EXPECT_EQ(cs.head(path), ce.head(path));  // defects and terminal rows
+  for (int i = 0; i < 3; ++i)               // interval i's row step is every-step row step 3 (the third of five)
+    for (int c = 0; c < nc; ++c) EXPECT_EQ(cs(path + i * nc + c), ce(path + (i * 5 + 2) * nc + c)) << i << ", " << c;
+  EXPECT_EQ(cs.tail(node_rows), ce.tail(node_rows));
   EXPECT_EQ(strided.constraintLower().tail(node_rows), every.constraintLower().tail(node_rows));
 
-  // Multipliers carried from every step to every third keep their sum over each segment.
-  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(every.numConstraints());
-  const Eigen::VectorXd mapped = strided.mapMultipliers(every, ones);
-  for (int i = path; i < path + 3 * nc; ++i) EXPECT_NEAR(mapped(i), 6.0 / 2.0, 1e-12) << i;
-  EXPECT_EQ(mapped.head(path), ones.head(path));
-  EXPECT_EQ(mapped.tail(node_rows), ones.tail(node_rows));  // node rows one to one
+  // Multipliers carried from every step to every third: each row from the every-step row at its
+  // step (the row's index as its multiplier here), times 3, so that a segment keeps its sum.
+  Eigen::VectorXd index(every.numConstraints());
+  for (int i = 0; i < index.size(); ++i) index(i) = i;
+  const Eigen::VectorXd mapped = strided.mapMultipliers(every, index);
+  for (int i = 0; i < 3; ++i)
+    for (int c = 0; c < nc; ++c)
+      EXPECT_DOUBLE_EQ(mapped(path + i * nc + c), 3.0 * (path + (i * 5 + 2) * nc + c)) << i << ", " << c;
+  EXPECT_EQ(mapped.head(path), index.head(path));
+  EXPECT_EQ(mapped.tail(node_rows), index.tail(node_rows));  // node rows one to one
 
   st.path_row_stride = 4;
   EXPECT_THROW(MultipleShooting(m, sc, st), std::invalid_argument);
@@ -243,32 +254,41 @@ TEST(Transcription, RowsLeftOutOfASegmentAreTheOtherRowsWithoutThem) {
   int left = 0;
   for (char k : lo.segment_rows) left += !k;
   EXPECT_EQ(full.numConstraints() - some.numConstraints(), 3 * left);  // 3 intermediate steps per segment
-  const InitialGuess g = guidanceGuess(m, sc);
-  const Eigen::VectorXd z = full.encode(g.controls, 3000.0, &g.flown);
-  NlpData df = full.createData(false), ds = some.createData(false);
-  full.evaluate(z, false, df);
-  some.evaluate(z, false, ds);
+  const auto [z, cf] = rowsAtGuess(full, m, sc);
+  const auto [zs, cs] = rowsAtGuess(some, m, sc);
+  ASSERT_EQ(zs, z);
   const int path = 3 * 6 + 5;
-  EXPECT_EQ(ds.constraints.head(path), df.constraints.head(path));
+  EXPECT_EQ(cs.head(path), cf.head(path));
   int r = path;
   for (int s = 0; s < 3; ++s)
     for (int q = 0; q < 3; ++q)
       for (int c = 0; c < nc; ++c)
         if (lo.segment_rows[s * nc + c]) {
-          EXPECT_EQ(ds.constraints(r), df.constraints(path + (s * 3 + q) * nc + c)) << s << ", " << q << ", " << c;
+          EXPECT_EQ(cs(r), cf(path + (s * 3 + q) * nc + c)) << s << ", " << q << ", " << c;
           ++r;
         }
   const int node_rows = some.numConstraints() - r;
-  EXPECT_EQ(ds.constraints.tail(node_rows), df.constraints.tail(node_rows));
+  EXPECT_EQ(cs.tail(node_rows), cf.tail(node_rows));
 
-  Eigen::VectorXd ones = Eigen::VectorXd::Ones(full.numConstraints());
-  const Eigen::VectorXd down = some.mapMultipliers(full, ones);
-  EXPECT_EQ(down, Eigen::VectorXd::Ones(some.numConstraints()));
-  const Eigen::VectorXd up = full.mapMultipliers(some, down);
+  // Multipliers (each row's index in the full transcription) carried to the other and back.
+  Eigen::VectorXd index(full.numConstraints());
+  for (int i = 0; i < index.size(); ++i) index(i) = i;
+  const Eigen::VectorXd down = some.mapMultipliers(full, index);
+  r = path;
   for (int s = 0; s < 3; ++s)
     for (int q = 0; q < 3; ++q)
       for (int c = 0; c < nc; ++c)
-        EXPECT_EQ(up(path + (s * 3 + q) * nc + c), lo.segment_rows[s * nc + c] ? 1.0 : 0.0) << s << ", " << c;
+        if (lo.segment_rows[s * nc + c])
+          EXPECT_EQ(down(r++), path + (s * 3 + q) * nc + c) << s << ", " << q << ", " << c;
+  EXPECT_EQ(down.head(path), index.head(path));
+  EXPECT_EQ(down.tail(node_rows), index.tail(node_rows));
+  const Eigen::VectorXd up = full.mapMultipliers(some, down);
+  for (int s = 0; s < 3; ++s)
+    for (int q = 0; q < 3; ++q)
+      for (int c = 0; c < nc; ++c) {
+        const int i = path + (s * 3 + q) * nc + c;
+        EXPECT_EQ(up(i), lo.segment_rows[s * nc + c] ? i : 0.0) << s << ", " << q << ", " << c;
+      }
   const Eigen::VectorXd none = Eigen::VectorXd::Zero(some.numVariables());
   Eigen::VectorXd back, bl, bu;
   ASSERT_TRUE(full.readMultipliers(some.timedMultipliers(z, down, none, none), 3000.0, back, bl, bu));

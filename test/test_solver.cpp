@@ -233,7 +233,8 @@ TEST(Planner, AReplanFromAPlanThatTurnedAFullCircleStartsOnItsBranch) {
   const PlanResult r = planAscent(test::modelFor(sc), sc, po);
   ASSERT_TRUE(r.success) << r.message;
   ASSERT_FALSE(r.stages.empty());
-  EXPECT_EQ(r.stages.front().name, "solve");  // the warm start itself, no failed warm_ stages
+  // The warm start itself (its solve, maybe first with rows left out), no failed warm_ stages.
+  EXPECT_EQ(r.stages.front().name.rfind("solve", 0), 0u) << stagesSummary(r.stages);
   EXPECT_NEAR(r.trajectory.states.front()(kHeading), sc.boundary.initial(kHeading), 1e-9);
 }
 

@@ -119,7 +119,8 @@ const char* toString(PlanStatus status);
 /// One phase of a plan (solve, refine, ...), as reported to the user.
 struct StageReport {
   std::string name;    ///< "coarse", "coarse_limited_memory" (its calm-air retry), "wind_<lambda>" (the wind
-                       ///< continuation), "solve", "refine"; "warm_" first on a failed warm start
+                       ///< continuation), "solve_screened" (a requested grid's solve with rows left out,
+                       ///< solved again), "solve", "refine"; "warm_" first on a failed warm start
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason
   int nodes = 0;

@@ -200,6 +200,9 @@ struct StageLimits {
   bool start_only = false;
   /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
   std::vector<char> segment_rows;
+  /// Iterations and seconds an earlier attempt of the same stage spent: taken off its limits.
+  int spent_iterations = 0;
+  double spent_s = 0.0;
 };
 
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
@@ -227,9 +230,11 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   const bool warm = c.options.warm_start.has_value();
   const double scale = c.limitScale();
   so.max_time_s = std::max(
-      0.05, std::min(limits.seconds * scale,
-                     warm ? std::min(c.remaining(), c.options.stage_time_limits.warm_s * scale) : c.remaining()));
-  so.max_iterations = warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations;
+      0.05, std::min(limits.seconds * scale - limits.spent_s,
+                     warm ? std::min(c.remaining(), c.options.stage_time_limits.warm_s * scale - limits.spent_s)
+                          : c.remaining()));
+  so.max_iterations = std::max(
+      1, (warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations) - limits.spent_iterations);
   so.max_restoration_iterations = limits.restoration_iterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
@@ -272,13 +277,14 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
 /// them in one dense front). The solution must stay kScreenKeep of it away in those segments.
 constexpr double kScreenDistance = 1.0, kScreenKeep = 0.5;
 
-/// The requested grid's solve. From a start near a solution (`near`: a converged coarse solve or
-/// wind continuation, or a replan's previous plan) it leaves out of each segment the path
-/// constraints the start keeps kScreenDistance from their bounds (nearPathRows), and solves again
-/// with every row from that solution when the solution comes closer than kScreenKeep to a bound
-/// it left out, or from the start when that solve does not converge (but not after its own time
-/// limit, StageTimeLimits::solve_s, nor the plan's); the first stage is then reported as
-/// "solve_screened". Measured: docs/BENCHMARKS.md "Rows left out".
+/// The requested grid's solve. From a start near a solution (`near`: a coarse solve or wind
+/// continuation that is a good start, or a replan's previous plan) it leaves out of each segment
+/// the path constraints the start keeps kScreenDistance from their bounds (nearPathRows), and
+/// solves again with every row from that solution when the solution comes closer than
+/// kScreenKeep to a bound it left out, or from the start when that solve does not converge; the
+/// first stage is then reported as "solve_screened". Both attempts share the stage's iterations
+/// and seconds (StageTimeLimits::solve_s, warm_s): a screened solve that used them up, or was
+/// stopped by a time limit, is not solved again. Measured: docs/BENCHMARKS.md "Rows left out".
 PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& start,
                                const PhaseResult* coarse) {
   const StageLimits all{kMaxStageIterations, -1, c.options.stage_time_limits.solve_s};
@@ -301,10 +307,16 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
     for (std::size_t k = 0; k < needed.size() && !again; ++k) again = needed[k] && !screened.segment_rows[k];
   }
   if (!again) return first;
+  StageLimits rest = all;
+  rest.spent_iterations = sr.iterations;
+  rest.spent_s = sr.solve_time_s;
+  const int most = c.options.warm_start ? std::min(kMaxWarmIterations, all.iterations) : all.iterations;
+  const double seconds = c.options.warm_start ? std::min(all.seconds, c.options.stage_time_limits.warm_s) : all.seconds;
+  if (sr.iterations >= most || sr.solve_time_s >= seconds * c.limitScale()) return first;
   c.result.stages.back().name = "solve_screened";
-  if (!sr.converged()) return solvePhase(c, solver, "solve", spi, start, coarse, all);
+  if (!sr.converged()) return solvePhase(c, solver, "solve", spi, start, coarse, rest);
   const MultipleShooting& nf = *first.nlp;
-  return solvePhase(c, solver, "solve", spi, startFrom(nf.schedule(sr.z), nf.trajectory(sr.z)), &first, all);
+  return solvePhase(c, solver, "solve", spi, startFrom(nf.schedule(sr.z), nf.trajectory(sr.z)), &first, rest);
 }
 
 /// Whether a coarse phase ended where the requested grid can start from: converged, or stopped
@@ -468,11 +480,12 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   TranscriptionOptions to = transcriptionOptions(c.options, steps_per_interval);
   to.margins = false;
   to.path_row_stride = 1;  // the grid a plan is returned on: a row at every step
-  // The polish moves the solution by its defects on this grid (~1e-3 scaled and less): a path
-  // constraint the solution keeps kScreenDistance from its bounds in a segment needs no rows there
-  // (the verifier checks every one at every step either way).
+  // The polish of a converged solution moves it by its defects on this grid (~1e-3 scaled and
+  // less): a path constraint the solution keeps kScreenDistance from its bounds in a segment
+  // needs no rows there (the verifier checks every one at every step either way). A solution
+  // accepted near feasible (up to kNearFeasibleViolation, ~1 km) may move as far: every row.
   const Trajectory seed = solved.nlp->trajectory(solved.solver.z);
-  if (to.path_rows == PathRows::kEveryStep)
+  if (to.path_rows == PathRows::kEveryStep && solved.solver.converged())
     to.segment_rows = nearPathRows(PathConstraintSet(c.scenario, c.model), seed, solved.nlp->segments(),
                                    solved.nlp->finalTime(solved.solver.z), kScreenDistance);
   out.nlp = std::make_unique<MultipleShooting>(c.model, c.scenario, to);

@@ -463,6 +463,8 @@ LocalRow MultipleShooting::localLagrangianGradient(int s, const LocalVector& w, 
 
 void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eigen::VectorXd& lambda,
                                Eigen::VectorXd& values) {
+  if (opt_.path_rows != PathRows::kEveryStep)
+    throw std::logic_error("MultipleShooting: the Hessian is of every-step rows only (hasHessian)");
   const int N = intervals(), S = seg_steps_;
   using Block = Eigen::Matrix<double, kLocalDim, kLocalDim>;
   std::vector<Block> blocks(segments_, Block::Zero());
@@ -598,7 +600,6 @@ Eigen::VectorXd MultipleShooting::mapMultipliers(const MultipleShooting& from, c
         l.segment(from.row_path_, from.row_node_path_ - from.row_path_);
     return out;
   }
-  // Row step q of R + 1 intervals of a segment sits at the fraction q / (R + 1) of it.
   // Row step q of R + 1 intervals of a segment sits at the fraction q / (R + 1) of it; a
   // constraint the other grid leaves out of the segment starts at 0.
   const int R = rowSteps(), Rf = from.rowSteps();
@@ -641,7 +642,7 @@ void MultipleShooting::forEachTimedEntry(double t_f, F f) const {
     for (int a = 0; a < kControlDim; ++a) f(false, controlCol(i) + a, kKindControl + a, i * interval, interval);
   f(false, timeCol(), kKindFinalTime, t_f, 1.0);
   for (int k = 1; k <= segments_; ++k)
-    for (int a = 0; a < kStateDim; ++a) f(false, stateCol(k) + a, kKindState + a, k * S * h, h);
+    for (int a = 0; a < kStateDim; ++a) f(false, stateCol(k) + a, kKindState + a, k * S * h, stride_ * h);
 }
 
 TimedMultipliers MultipleShooting::timedMultipliers(const Eigen::VectorXd& z, const Eigen::VectorXd& rows,
