@@ -205,6 +205,21 @@ struct StageLimits {
   double spent_s = 0.0;
 };
 
+/// The iterations and seconds a stage may spend in all, before what an earlier attempt spent and
+/// the plan's own deadline: its limits, a finer grid's scale (PlanContext::limitScale) and, for
+/// every stage of a warm-started plan (a replan), kMaxWarmIterations and StageTimeLimits::warm_s.
+/// A replan's stage that needs more is not near the new solution (e.g. the wind changed much):
+/// better to fail over to the guess early (planAscent).
+struct StageBudget {
+  int iterations;
+  double seconds;
+};
+StageBudget stageBudget(const PlanContext& c, const StageLimits& limits) {
+  const bool warm = c.options.warm_start.has_value();
+  return {warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations,
+          (warm ? std::min(limits.seconds, c.options.stage_time_limits.warm_s) : limits.seconds) * c.limitScale()};
+}
+
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
 /// states), optionally with the multipliers of an earlier phase on another grid, within `limits`.
 
@@ -224,17 +239,10 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
     }
   }
   SolverOptions so;
-  // Every stage of a warm-started plan (a replan) that needs more than kMaxWarmIterations or
-  // StageTimeLimits::warm_s is not near the new solution (e.g. the wind changed much): better to fail
-  // over to the guess early (planAscent).
   const bool warm = c.options.warm_start.has_value();
-  const double scale = c.limitScale();
-  so.max_time_s = std::max(
-      0.05, std::min(limits.seconds * scale - limits.spent_s,
-                     warm ? std::min(c.remaining(), c.options.stage_time_limits.warm_s * scale - limits.spent_s)
-                          : c.remaining()));
-  so.max_iterations = std::max(
-      1, (warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations) - limits.spent_iterations);
+  const StageBudget budget = stageBudget(c, limits);
+  so.max_time_s = std::max(0.05, std::min(budget.seconds - limits.spent_s, c.remaining()));
+  so.max_iterations = std::max(1, budget.iterations - limits.spent_iterations);
   so.max_restoration_iterations = limits.restoration_iterations;
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
@@ -310,9 +318,8 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
   StageLimits rest = all;
   rest.spent_iterations = sr.iterations;
   rest.spent_s = sr.solve_time_s;
-  const int most = c.options.warm_start ? std::min(kMaxWarmIterations, all.iterations) : all.iterations;
-  const double seconds = c.options.warm_start ? std::min(all.seconds, c.options.stage_time_limits.warm_s) : all.seconds;
-  if (sr.iterations >= most || sr.solve_time_s >= seconds * c.limitScale()) return first;
+  const StageBudget budget = stageBudget(c, all);
+  if (sr.iterations >= budget.iterations || sr.solve_time_s >= budget.seconds) return first;
   c.result.stages.back().name = "solve_screened";
   if (!sr.converged()) return solvePhase(c, solver, "solve", spi, start, coarse, rest);
   const MultipleShooting& nf = *first.nlp;
