@@ -668,6 +668,45 @@ TEST(GuidanceGuess, FliesToTheStationAtTheArrivalHeading) {
   }
 }
 
+// A station 17.5 km up near the launch in the jet stream, launched heading south: the guidance
+// law's climb drifts ~160 km east and never gets back (the wind there, 20 m/s, is stronger than
+// the airship), out of the airspace. The upwind guess flies a positioning leg west first and
+// climbs from there, inside the airspace the whole way; in calm air there is no upwind guess.
+TEST(GuidanceGuess, ClimbsFromUpwindWhereTheJetIsStrongerThanTheAirship) {
+  Scenario sc = test::scenarios().get("case2");
+  BoundaryConditions& bc = sc.boundary;
+  bc.target_altitude_m = 17500.0;
+  bc.target_north_m = 2900.0;
+  bc.target_east_m = -6800.0;
+  bc.target_heading_rad = deg2rad(83.0);
+  bc.initial(kHeading) = deg2rad(192.0);
+  const AirshipDynamics m = test::modelFor(sc);
+  const InitialGuess direct = guidanceGuess(m, sc);
+  double direct_east = 0.0;
+  for (const State& s : direct.flown.states) direct_east = std::max(direct_east, s(kEast));
+  EXPECT_TRUE(!direct.arrived || direct_east > sc.bounds.east_max_m);
+  const std::vector<InitialGuess> up = upwindGuesses(m, sc);
+  ASSERT_FALSE(up.empty());
+  const InitialGuess& g = up.front();
+  EXPECT_TRUE(g.arrived);
+  EXPECT_DOUBLE_EQ(g.controls.endTime(), g.final_time_s);
+  const State& x = g.flown.states.back();
+  EXPECT_LT(std::hypot(x(kNorth) - bc.target_north_m, x(kEast) - bc.target_east_m), 10000.0);
+  EXPECT_NEAR(x(kAltitude), bc.target_altitude_m, 50.0);
+  double west = 0.0;
+  for (const State& s : g.flown.states) {
+    EXPECT_LE(s(kEast), sc.bounds.east_max_m);
+    EXPECT_GE(s(kEast), sc.bounds.east_min_m);
+    EXPECT_LE(s(kNorth), sc.bounds.north_max_m);
+    EXPECT_GE(s(kNorth), sc.bounds.north_min_m);
+    west = std::min(west, s(kEast));
+  }
+  EXPECT_LT(west, -100000.0);  // the climb began far upwind (west) of the station
+  Scenario calm = sc;
+  calm.wind = "none";
+  EXPECT_TRUE(upwindGuesses(test::modelFor(calm), calm).empty());
+}
+
 namespace {
 /// A plan under `schedule` that flies north at 2 m/s, a step every dt s up to the schedule's end.
 PlanResult northboundPlan(const ControlSchedule& schedule, double dt) {

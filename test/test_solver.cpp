@@ -355,18 +355,25 @@ TEST(Planner, TheSharedSoundingPlansForCases2To4AndCutWithHoldWind) {
     }
 }
 
+// A station in `sc`'s wind and weights: altitude, north, east (m), the arrival heading and the
+// launch heading (rad), as `sweep` draws them; planned with the default options.
+PlanResult planStation(Scenario sc, double altitude_m, double north_m, double east_m, double heading_rad,
+                       double launch_heading_rad) {
+  sc.boundary.target_altitude_m = altitude_m;
+  sc.boundary.target_north_m = north_m;
+  sc.boundary.target_east_m = east_m;
+  sc.boundary.target_heading_rad = heading_rad;
+  sc.boundary.initial(kHeading) = launch_heading_rad;
+  validateScenario(sc, test::defaultConfig());
+  return planAscent(test::modelFor(sc), sc, test::planOptions());
+}
+
 // A station in the jet stream (one of `sweep --seed 1`'s) that the guidance law's guess cannot
 // start: climbing through a jet stronger than the airship it drifts far downwind and never
 // arrives. The wind continuation plans it from calm air up to the full jet stream.
 TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
-  Scenario sc = test::scenarios().get("case3");
-  sc.boundary.target_altitude_m = 18779.8;
-  sc.boundary.target_north_m = 29131.8;
-  sc.boundary.target_east_m = -36965.3;
-  sc.boundary.target_heading_rad = deg2rad(167.152);
-  sc.boundary.initial(kHeading) = deg2rad(82.9306);
-  validateScenario(sc, test::defaultConfig());
-  const PlanResult r = planAscent(test::modelFor(sc), sc, test::planOptions());
+  const PlanResult r =
+      planStation(test::scenarios().get("case3"), 18779.8, 29131.8, -36965.3, deg2rad(167.152), deg2rad(82.9306));
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
@@ -378,21 +385,33 @@ TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
   EXPECT_TRUE(calm && full) << "planned without the continuation: the guess has improved, pick a harder station";
 }
 
+// A station in the jet stream (`sweep --seed 3`'s station_jet_24: 17.2 km up, 29.8 km S, 47.7 km
+// E, eta 100) where the wind, 23 m/s, is stronger than the airship: the guidance law's climb
+// drifts out of the airspace and never gets back, and the wind continuation stops short of the
+// full jet. Planned again from an upwind guess (a cruise above the station, where the airship
+// gains on the wind, then the descent), the request plans; the first plan's stages come first.
+TEST(Planner, AJetStreamStationTheContinuationCannotReachPlansFromAnUpwindGuess) {
+  const PlanResult r = planStation(test::scenarios().get("case4"), 17213.132374378616, -29791.018709613716,
+                                   47728.443527159907, deg2rad(300.68867184511203), deg2rad(52.673840080136664));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  ASSERT_FALSE(r.stages.empty());
+  EXPECT_EQ(r.stages.front().name.rfind("direct_", 0), 0u) << "the guidance law planned it: pick a harder station";
+  EXPECT_EQ(r.stages.back().name, "refine");
+  EXPECT_NE(r.message.find("upwind guess"), std::string::npos) << r.message;
+}
+
 // A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose
 // coarse solve from the guess fails Ipopt's restoration with the exact Hessian: with no wind
 // continuation to follow, the coarse solve is tried again with the limited-memory Hessian, and the
 // request plans.
 TEST(Planner, ACalmAirStationWhoseCoarseSolveFailsPlansWithTheLimitedMemoryHessian) {
-  Scenario sc = test::scenarios().get("case2");
-  sc.wind = "none";
-  sc.eta = 1.0;
-  sc.boundary.target_altitude_m = 21610.944046480407;
-  sc.boundary.target_north_m = -10590.427107618976;
-  sc.boundary.target_east_m = 15701.118750990674;
-  sc.boundary.target_heading_rad = 2.14829397636468;
-  sc.boundary.initial(kHeading) = 2.3982474632438731;
-  validateScenario(sc, test::defaultConfig());
-  const PlanResult r = planAscent(test::modelFor(sc), sc, test::planOptions());
+  Scenario calm = test::scenarios().get("case2");
+  calm.wind = "none";
+  calm.eta = 1.0;
+  const PlanResult r = planStation(calm, 21610.944046480407, -10590.427107618976, 15701.118750990674, 2.14829397636468,
+                                   2.3982474632438731);
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);

@@ -120,7 +120,9 @@ const char* toString(PlanStatus status);
 struct StageReport {
   std::string name;    ///< "coarse", "coarse_limited_memory" (its calm-air retry), "wind_<lambda>" (the wind
                        ///< continuation), "solve_screened" (a requested grid's solve with rows left out,
-                       ///< solved again), "solve", "refine"; "warm_" first on a failed warm start
+                       ///< solved again), "solve", "refine"; "warm_" first on a failed warm start,
+                       ///< "direct_" on a failed plan that an upwind guess planned again, "upwind_"
+                       ///< on an upwind guess's failed plan (planAscent)
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason
   int nodes = 0;
@@ -162,7 +164,9 @@ struct PlanResult {
 };
 
 /// Plans the ascent. Never throws for a bad request: failures come back with success = false, a
-/// status and a message.
+/// status and a message. A request from the ground whose plan fails (not converged, or not
+/// reproduced by the verifier) with time left is planned again from each of its upwindGuesses in
+/// turn, until one plans (docs/RESULTS.md "How the planner gets there", 6).
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& options);
 
 /// The warm start of a replan from `from` (e.g. the state a tracking controller reports): the

@@ -3,6 +3,8 @@
 ///        previous plan shifted to a new start for a replan.
 #pragma once
 
+#include <vector>
+
 #include "ascent_planner/dynamics/airship_dynamics.h"
 #include "ascent_planner/dynamics/control_schedule.h"
 #include "ascent_planner/dynamics/trajectory.h"
@@ -22,5 +24,15 @@ struct InitialGuess {
 /// The cold-start guess: a feedback guidance law flown through the model itself, the same law for
 /// every request (no per-scenario tuning).
 InitialGuess guidanceGuess(const AirshipDynamics& model, const Scenario& scenario);
+
+/// Other cold starts, for a request whose guidanceGuess drifts with a wind stronger than the
+/// airship out of the airspace or never arrives: the same law after a leg flown first, low (level
+/// at the start's altitude to a point upwind of the station by the climb's own drift, then the
+/// climb) or at a cruise altitude above the station (where the airship gains most on the wind, to
+/// a point upwind by the descent's drift, then the descent; after a low leg that keeps the climb
+/// inside the airspace, if it leaves it). One per route that arrives within 12 h and scores better
+/// than guidanceGuess (leaving the airspace counted as a miss of that distance), best first; none
+/// when guidanceGuess arrives inside the airspace.
+std::vector<InitialGuess> upwindGuesses(const AirshipDynamics& model, const Scenario& scenario);
 
 }  // namespace ascent_planner

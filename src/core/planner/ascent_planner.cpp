@@ -346,9 +346,10 @@ bool farFromFeasible(const PhaseResult& p) {
 /// air). A mid-flight replan from the guess that cannot start fails fast instead: the caller (a
 /// tracking controller) keeps its plan and asks again.
 constexpr double kGroundM = 100.0;
-bool fromGround(const PlanContext& c) {
-  return c.scenario.boundary.initial(kAltitude) <= c.scenario.bounds.altitude_min_m + kGroundM;
+bool fromGroundRequest(const Scenario& s) {
+  return s.boundary.initial(kAltitude) <= s.bounds.altitude_min_m + kGroundM;
 }
+bool fromGround(const PlanContext& c) { return fromGroundRequest(c.scenario); }
 bool continuationApplies(const PlanContext& c) {
   const WindModelPtr& w = c.model.environment().wind;
   return fromGround(c) && w && w->name() != "none" && c.optimizer.environment().wind;
@@ -724,7 +725,15 @@ void validate(const PlanOptions& o) {
 }
 
 namespace {
-PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+/// What planOnce found on the way that its result does not say.
+struct PlanTrace {
+  bool calm_air_failed = false;  ///< a wind continuation ran and could not plan even in calm air
+};
+
+/// One plan. From `guess` when given (a cold start other than the guidance law's: upwindGuesses), with
+/// no wind continuation (its calm-air start would be the same as the guidance law's plan had).
+PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                    const InitialGuess* guess = nullptr, PlanTrace* trace = nullptr) {
   const auto t0 = Clock::now();
   PlanResult res;
   res.scenario = scenario;
@@ -761,10 +770,11 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       start = *o.warm_start;
       alignHeading(start, scenario.boundary.initial(kHeading));
     } else {
-      const InitialGuess g = guidanceGuess(optimizer, scenario);
+      const InitialGuess g = guess ? *guess : guidanceGuess(optimizer, scenario);
       start = startFrom(g.controls, g.flown);
       guess_arrived = g.arrived;
     }
+    const bool continuation = !guess && continuationApplies(c);
     const int spi = stepsPerInterval(o);
     // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
     // iteration a fraction of the cost, and multipliers to start the requested grid with), then
@@ -816,9 +826,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       // leave), or only the guess is (a climb drifting downwind): the wind continuation decides.
       if (!coarse || !goodStart(*coarse)) {
         Continuation cont;
-        if (continuationApplies(c))
-          cont = windContinuation(cc, *solver, spi, std::make_shared<CalmWind>(), std::nullopt);
+        if (continuation) cont = windContinuation(cc, *solver, spi, std::make_shared<CalmWind>(), std::nullopt);
         const double reached = cont.reached;
+        if (trace && continuation && reached < 0.0) trace->calm_air_failed = true;
         if (cont.stopped != SolverStatus::kConverged) {
           res.solver_status = cont.stopped;
           return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) + " in the wind continuation");
@@ -826,7 +836,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         std::optional<PhaseResult>& continued = cont.solved;
         if (continued) {
           coarse = std::move(continued);
-        } else if (continuationApplies(c) || (coarse ? hopelessFromGuess(c, *coarse) : !fromGround(c))) {
+        } else if (continuation || (coarse ? hopelessFromGuess(c, *coarse) : !fromGround(c))) {
           // Neither start made the coarse problem feasible (or, without a continuation, the
           // coarse solve ended kilometres from feasible, or mid-flight was no good start, or
           // mid-flight the guess was too long for a coarse grid): the request may be infeasible
@@ -847,7 +857,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
           else
             msg << "the guidance law's guess takes " << start.controls.endTime() / 3600.0
                 << " h, too long a start for the coarse grid";
-          if (continuationApplies(c))
+          if (continuation)
             msg << ", nor by continuation from calm air ("
                 << (reached < 0.0
                         ? std::string("not even in calm air")
@@ -964,28 +974,72 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
 
 }  // namespace
 
+namespace {
+/// `second` after `first` failed: its stages after the first's (renamed `prefix` + name), the
+/// iterations, evaluations and time of both, and `why` before its message.
+PlanResult after(const PlanResult& first, PlanResult second, const std::string& prefix, const std::string& why) {
+  std::vector<StageReport> stages;
+  for (StageReport s : first.stages) stages.push_back((s.name = prefix + s.name, s));
+  stages.insert(stages.end(), second.stages.begin(), second.stages.end());
+  second.stages = std::move(stages);
+  second.iterations += first.iterations;
+  second.evaluations += first.evaluations;
+  second.solve_time_s += first.solve_time_s;
+  second.message = why + " (" + std::string(toString(first.status)) + "): " + second.message;
+  return second;
+}
+
+/// A plan that failed without running out of time: a request the solver could not make feasible
+/// from its start, or whose solution the verifier does not reproduce.
+bool failedInTime(const PlanResult& r, const PlanOptions& opt, bool timeout_too) {
+  const bool failed = r.status == PlanStatus::kNotConverged || r.status == PlanStatus::kVerificationFailed ||
+                      (timeout_too && r.status == PlanStatus::kTimeout);
+  return failed && opt.max_time_s - r.solve_time_s > 1.0;
+}
+}  // namespace
+
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
-  PlanResult r = planOnce(model, scenario, opt);
+  PlanTrace trace;
+  PlanResult r = planOnce(model, scenario, opt, nullptr, &trace);
   // A warm start that led nowhere (an old plan in a wind that has changed, from a state far off
   // it) is no reason to fail: the cold start from the guidance law gets the time that is left.
-  const bool retry = opt.warm_start &&
-                     (r.status == PlanStatus::kNotConverged || r.status == PlanStatus::kVerificationFailed ||
-                      r.status == PlanStatus::kTimeout) &&
-                     opt.max_time_s - r.solve_time_s > 1.0;
-  if (!retry) return r;
-  PlanOptions cold = opt;
-  cold.warm_start.reset();
-  cold.max_time_s = opt.max_time_s - r.solve_time_s;
-  PlanResult c = planOnce(model, scenario, cold);
-  std::vector<StageReport> stages;
-  for (StageReport s : r.stages) stages.push_back((s.name = "warm_" + s.name, s));
-  stages.insert(stages.end(), c.stages.begin(), c.stages.end());
-  c.stages = std::move(stages);
-  c.iterations += r.iterations;
-  c.evaluations += r.evaluations;
-  c.solve_time_s += r.solve_time_s;
-  c.message = "from the guess after the warm start failed (" + std::string(toString(r.status)) + "): " + c.message;
-  return c;
+  if (opt.warm_start && failedInTime(r, opt, true)) {
+    PlanOptions cold = opt;
+    cold.warm_start.reset();
+    cold.max_time_s = opt.max_time_s - r.solve_time_s;
+    trace = PlanTrace{};
+    r = after(r, planOnce(model, scenario, cold, nullptr, &trace), "warm_",
+              "from the guess after the warm start failed");
+  }
+  // A cold start from the ground that failed where the guidance law's climb drifts with a jet
+  // stronger than the airship out of the airspace: again from each upwind guess, best first, in
+  // the time left. The stages of one that fails too follow the first plan's with an `upwind_`
+  // prefix (the first plan is returned); when one plans, the stages before it come first with a
+  // `direct_` prefix. Not when the wind continuation could not plan even in calm air: there the
+  // request's own bounds are what the solver cannot meet, not the jet's drift (an eastern bound
+  // of 5 km: it fails in seconds, docs/BENCHMARKS.md "Failing fast").
+  if (!failedInTime(r, opt, false) || !fromGroundRequest(scenario) || trace.calm_air_failed) return r;
+  const std::size_t direct_stages = r.stages.size();
+  const auto t_guess = Clock::now();
+  const std::vector<InitialGuess> upwind = upwindGuesses(model.forOptimization(), scenario);
+  r.solve_time_s += secondsSince(t_guess);  // the plan's time includes its guesses' flights
+  for (const InitialGuess& up : upwind) {
+    if (!failedInTime(r, opt, false)) break;
+    PlanOptions cold = opt;
+    cold.warm_start.reset();
+    cold.max_time_s = opt.max_time_s - r.solve_time_s;
+    PlanResult u = planOnce(model, scenario, cold, &up);
+    if (u.success || u.status == PlanStatus::kCancelled) {  // a cancellation ends the plan
+      for (std::size_t k = 0; k < direct_stages; ++k) r.stages[k].name = "direct_" + r.stages[k].name;
+      return after(r, std::move(u), "", "from an upwind guess after the guidance law's failed");
+    }
+    for (StageReport st : u.stages) r.stages.push_back((st.name = "upwind_" + st.name, st));
+    r.iterations += u.iterations;
+    r.evaluations += u.evaluations;
+    r.solve_time_s += u.solve_time_s;
+    r.message += "; from an upwind guess too: " + std::string(toString(u.status));
+  }
+  return r;
 }
 
 std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from, bool keep_mesh) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "ascent_planner/dynamics/rk4_integrator.h"
@@ -35,8 +37,28 @@ double alphaForNormalForce(const AirshipDynamics& m, const State& x, double thro
 /// One flight of the guidance law with a given arrival circle.
 struct Flight {
   InitialGuess guess;
-  double score = std::numeric_limits<double>::infinity();  ///< s: final time plus terminal misses
+  double score = std::numeric_limits<double>::infinity();  ///< s: final time plus misses and excursions
+  /// Where the flight first reached the station's altitude (north, east, m), if it did.
+  std::optional<std::pair<double, double>> at_altitude;
+  /// Where the climb began (north, east, m): the start, or the end of the positioning leg.
+  std::pair<double, double> climb_start{0.0, 0.0};
+  double excursion_m = 0.0;  ///< the largest distance outside the airspace box of Eq. 26
+  /// The largest distances (m) beyond the airspace's north, south, east and west bounds (0 inside).
+  double beyond_north_m = 0.0, beyond_south_m = 0.0, beyond_east_m = 0.0, beyond_west_m = 0.0;
 };
+
+/// A positioning leg before the approach: a flight at `altitude_m` (climbing or descending to it)
+/// towards a point (north, east, m) upwind of the station (upwindGuesses). The next leg, or the
+/// approach, begins within kArrivedM of it, or when the leg stops closing in.
+struct Positioning {
+  double north_m = 0.0, east_m = 0.0, altitude_m = 0.0;
+};
+
+/// How far (m) state x is outside the airspace box of Eq. 26 (0 inside).
+double excursion(const ConstraintBounds& b, const State& x) {
+  return std::max({0.0, b.north_min_m - x(kNorth), x(kNorth) - b.north_max_m, b.east_min_m - x(kEast),
+                   x(kEast) - b.east_max_m, b.altitude_min_m - x(kAltitude), x(kAltitude) - b.altitude_max_m});
+}
 
 /// The guidance law (the same for every request):
 ///  - vertical: full throttle, a climb (or descent) at 95 % of the steepest allowed path angle
@@ -48,8 +70,11 @@ struct Flight {
 ///    stronger than the airship); bank proportional to the heading error, saturated;
 ///  - the flight ends at the station, on the circle at the target altitude: the first closest
 ///    approach to the station, within the circle's radius, after the altitude is reached with
-///    the heading within 45 deg.
-Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m, int direction, double dt) {
+///    the heading within 45 deg;
+///  - with positioning legs (`legs`), the flight first flies each leg in turn: to its altitude and
+///    its point (the same vertical channel and wind triangle), then the approach above.
+Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m, int direction, double dt,
+                   const std::vector<Positioning>& legs = {}) {
   const ConstraintBounds& b = s.bounds;
   const BoundaryConditions& bc = s.boundary;
   constexpr double kTauGamma = 300.0, kBankGain = 2.0, kFieldGain = 1.5, kMaxTime = 2.0e5, kTaper = 1000.0;
@@ -59,22 +84,57 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
   const double ce = bc.target_east_m + direction * radius_m * std::cos(psi_f);
   State x = bc.initial;
   Flight out;
+  out.climb_start = std::make_pair(x(kNorth), x(kEast));
   std::vector<double> times;
   std::vector<Control> controls;
   Trajectory& flown = out.guess.flown;
   bool at_altitude = false;
   double best_d = std::numeric_limits<double>::infinity();
   std::size_t best_k = 0;
+  // A positioning leg is flown until within kArrivedM of its point, or until an hour passes in
+  // which it closed in by less than kProgressM (a wind stronger than the airship at its altitude).
+  constexpr double kArrivedM = 2000.0, kProgressM = 1000.0, kProgressWindowS = 3600.0;
+  std::size_t leg_index = 0;
+  bool positioning = !legs.empty();
+  double window_start_t = 0.0;
+  double window_start_d = positioning ? std::hypot(legs[0].north_m - x(kNorth), legs[0].east_m - x(kEast)) : 0.0;
   for (double t = 0.0; t <= kMaxTime; t += dt) {
-    const double V = std::max(x(kSpeed), 0.5), dh = bc.target_altitude_m - x(kAltitude);
+    const double V = std::max(x(kSpeed), 0.5);
+    double course = 0.0;
+    if (positioning) {
+      const Positioning& leg = legs[leg_index];
+      const double dn = leg.north_m - x(kNorth), de = leg.east_m - x(kEast), d = std::hypot(dn, de);
+      course = std::atan2(de, dn);
+      // The progress is judged once the airship heads for the point (a turn at 5 deg of bank
+      // takes hours near the ground, where the turn radius is ~80 km).
+      if (std::abs(wrapToPi(course - x(kHeading))) > deg2rad(30.0)) {
+        window_start_t = t;
+        window_start_d = d;
+      } else if (t - window_start_t >= kProgressWindowS) {
+        if (window_start_d - d < kProgressM) positioning = false;
+        window_start_t = t;
+        window_start_d = d;
+      }
+      if (d < kArrivedM) positioning = false;
+      if (!positioning && ++leg_index < legs.size()) {  // on to the next leg
+        positioning = true;
+        window_start_t = t;
+        window_start_d = std::hypot(legs[leg_index].north_m - x(kNorth), legs[leg_index].east_m - x(kEast));
+        course = std::atan2(legs[leg_index].east_m - x(kEast), legs[leg_index].north_m - x(kNorth));
+      }
+      if (!positioning) out.climb_start = std::make_pair(x(kNorth), x(kEast));
+    }
+    const double dh = (positioning ? legs[leg_index].altitude_m : bc.target_altitude_m) - x(kAltitude);
     // Vertical channel.
     double gamma_cap = std::asin(std::min(1.0, 0.95 * b.climb_rate_max_mps / V));
     if (s.gamma_limit) gamma_cap = std::min(gamma_cap, 0.95 * b.gamma_max_rad);
     const double gamma_ref = gamma_cap * std::clamp(dh / kTaper, -1.0, 1.0);
-    // Horizontal channel: vector field onto the circle, then the wind triangle.
-    const double rn = x(kNorth) - cn, re = x(kEast) - ce, d = std::hypot(rn, re);
-    const double bearing = std::atan2(re, rn);
-    const double course = bearing + direction * (0.5 * kPi + std::atan(kFieldGain * (d - radius_m) / radius_m));
+    // Horizontal channel: vector field onto the circle (or the leg's point), then the wind triangle.
+    if (!positioning) {
+      const double rn = x(kNorth) - cn, re = x(kEast) - ce, d = std::hypot(rn, re);
+      const double bearing = std::atan2(re, rn);
+      course = bearing + direction * (0.5 * kPi + std::atan(kFieldGain * (d - radius_m) / radius_m));
+    }
     const WindSample w = m.wind().at(x(kAltitude));
     const double vh = V * std::cos(x(kGamma));
     const double cross = -w.north_mps * std::sin(course) + w.east_mps * std::cos(course);
@@ -88,7 +148,15 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
     flown.time_s.push_back(t);
     flown.states.push_back(x);
     flown.controls.push_back(u);
-    if (std::abs(dh) < 20.0) at_altitude = true;
+    out.excursion_m = std::max(out.excursion_m, excursion(b, x));
+    out.beyond_north_m = std::max(out.beyond_north_m, x(kNorth) - b.north_max_m);
+    out.beyond_south_m = std::max(out.beyond_south_m, b.north_min_m - x(kNorth));
+    out.beyond_east_m = std::max(out.beyond_east_m, x(kEast) - b.east_max_m);
+    out.beyond_west_m = std::max(out.beyond_west_m, b.east_min_m - x(kEast));
+    if (!positioning && std::abs(dh) < 20.0 && !at_altitude) {
+      at_altitude = true;
+      out.at_altitude = std::make_pair(x(kNorth), x(kEast));
+    }
     if (at_altitude) {
       const double dist = std::hypot(x(kNorth) - bc.target_north_m, x(kEast) - bc.target_east_m);
       const bool aligned = std::abs(wrapToPi(x(kHeading) - psi_f)) < deg2rad(45.0);
@@ -127,9 +195,20 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
   return out;
 }
 
-}  // namespace
+/// A flight's score with leaving the airspace counted as a miss of that distance.
+double scoreInAirspace(const Flight& f) { return f.score + f.excursion_m / 10.0; }
 
-InitialGuess guidanceGuess(const AirshipDynamics& m, const Scenario& s) {
+constexpr double kDt = 20.0;  ///< s, the guidance law's step
+
+/// The guidance law's best flight onto the arrival circle, and that circle.
+struct Direct {
+  Flight best;
+  double radius_m = 0.0;
+  int direction = 1;
+  double trim_power_w = 0.0;  ///< propulsive power, W (the level trim speed is this over T_max)
+};
+
+Direct directFlights(const AirshipDynamics& m, const Scenario& s) {
   // The arrival circle's radius is searched around the level-turn radius at the station,
   // m_T V^2 / ((mg - B) tan(phi_max)) at the full-power trim speed there, in both directions.
   const BoundaryConditions& bc = s.boundary;
@@ -139,13 +218,103 @@ InitialGuess guidanceGuess(const AirshipDynamics& m, const Scenario& s) {
   const double V = power / std::max(T, 1.0);
   const double r_ref =
       std::clamp(mT * V * V / (m.mass().netWeight() * std::tan(s.bounds.bank_max_rad)), 2000.0, 200000.0);
-  Flight best;
+  Direct d;
+  d.trim_power_w = power;
   for (double factor : {0.35, 0.5, 0.7, 1.0})
     for (int direction : {1, -1}) {
-      Flight f = flyGuidance(m, s, factor * r_ref, direction, 20.0);
-      if (f.score < best.score) best = std::move(f);
+      Flight f = flyGuidance(m, s, factor * r_ref, direction, kDt);
+      if (f.score < d.best.score) d.best = std::move(f), d.radius_m = factor * r_ref, d.direction = direction;
     }
-  return best.guess;
+  return d;
+}
+
+}  // namespace
+
+InitialGuess guidanceGuess(const AirshipDynamics& m, const Scenario& s) { return directFlights(m, s).best.guess; }
+
+std::vector<InitialGuess> upwindGuesses(const AirshipDynamics& m, const Scenario& s) {
+  const Direct direct = directFlights(m, s);
+  if (direct.best.guess.arrived && direct.best.excursion_m <= 0.0) return {};
+  const BoundaryConditions& bc = s.boundary;
+  const double power = direct.trim_power_w;
+  // The climb drifts with a wind stronger than the airship (the jet stream) out of the airspace or
+  // past the station for good. Two other routes, each a leg flown before the guidance law's
+  // approach (Positioning), towards a point corrected by each flight's miss at the station's
+  // altitude (a fixed-point iteration of at most kLegFlights flights on the direct flight's circle):
+  //  - positioning low: level at the start's altitude (the slowest wind below a jet) to a point
+  //    upwind of the station by the climb's own drift, then the climb;
+  //  - cruising high: the climb to the altitude above the station where the airship gains most on
+  //    the wind (its level full-power trim speed less the wind speed), there to a point upwind of
+  //    the station by the drift of the descent, then the descent onto the station. A climb that
+  //    drifts out of the airspace on the way up starts after a low leg to a point moved back by
+  //    that excursion (and a margin), corrected in the same iteration.
+  constexpr int kLegFlights = 6;
+  // A start longer than this (s) is no start: the plans it led to in the sweeps were 8-14 h
+  // flights that the jet's wind-shear instability keeps any open-loop replay from reproducing, or
+  // none, after 10-30 s of solves (docs/BENCHMARKS.md "The upwind guess").
+  constexpr double kMaxUpwindFlightS = 12.0 * 3600.0;
+  constexpr double kAirspaceMarginM = 5000.0, kCloseEnoughM = 1000.0, kCruiseStepM = 250.0, kCeilingMarginM = 500.0;
+  const ConstraintBounds& b = s.bounds;
+  const auto inside = [&](double north, double east) {
+    return std::make_pair(std::clamp(north, b.north_min_m + kAirspaceMarginM, b.north_max_m - kAirspaceMarginM),
+                          std::clamp(east, b.east_min_m + kAirspaceMarginM, b.east_max_m - kAirspaceMarginM));
+  };
+  std::vector<Flight> found;  // each route's best flight that arrives
+  struct Route {
+    double altitude_m;
+    std::pair<double, double> climb_start, reached;  ///< the first leg: climb_start + (station - reached)
+    bool low_leg_first;                              ///< a low leg moves the climb back into the airspace
+  };
+  std::vector<Route> routes;
+  const std::pair<double, double> station{bc.target_north_m, bc.target_east_m};
+  const double h0 = bc.initial(kAltitude);
+  if (direct.best.at_altitude) routes.push_back({h0, direct.best.climb_start, *direct.best.at_altitude, false});
+  const auto gain = [&](double h) {
+    const double T = m.thrust().maxThrust(h, 0.0).thrust_n;
+    const WindSample w = m.wind().at(h);
+    return power / std::max(T, 1.0) - std::hypot(w.north_mps, w.east_mps);
+  };
+  double cruise = bc.target_altitude_m;
+  for (double h = bc.target_altitude_m; h <= b.altitude_max_m - kCeilingMarginM; h += kCruiseStepM)
+    if (gain(h) > gain(cruise)) cruise = h;
+  if (cruise > bc.target_altitude_m) routes.push_back({cruise, station, station, true});
+  for (const Route& route : routes) {
+    std::optional<Flight> best;
+    std::pair<double, double> reached = route.reached, climb_start = route.climb_start;
+    std::optional<std::pair<double, double>> low;  // the low leg's point, once one is needed
+    for (int k = 0; k < kLegFlights; ++k) {
+      const double miss_n = station.first - reached.first, miss_e = station.second - reached.second;
+      std::vector<Positioning> legs;
+      if (low) legs.push_back({low->first, low->second, h0});
+      const std::pair<double, double> p = inside(climb_start.first + miss_n, climb_start.second + miss_e);
+      legs.push_back({p.first, p.second, route.altitude_m});
+      Flight f = flyGuidance(m, s, direct.radius_m, direct.direction, kDt, legs);
+      if (!f.at_altitude) break;
+      reached = *f.at_altitude;
+      climb_start = f.climb_start;
+      const bool out_of_airspace = f.excursion_m > 0.0;
+      if (route.low_leg_first && out_of_airspace) {
+        std::pair<double, double> q = low.value_or(std::make_pair(bc.initial(kNorth), bc.initial(kEast)));
+        if (f.beyond_north_m > 0.0) q.first -= f.beyond_north_m + kAirspaceMarginM;
+        if (f.beyond_south_m > 0.0) q.first += f.beyond_south_m + kAirspaceMarginM;
+        if (f.beyond_east_m > 0.0) q.second -= f.beyond_east_m + kAirspaceMarginM;
+        if (f.beyond_west_m > 0.0) q.second += f.beyond_west_m + kAirspaceMarginM;
+        low = inside(q.first, q.second);
+      }
+      const bool close = std::hypot(station.first - reached.first, station.second - reached.second) < kCloseEnoughM;
+      if (f.guess.arrived && f.guess.final_time_s <= kMaxUpwindFlightS &&
+          (!best || scoreInAirspace(f) < scoreInAirspace(*best)))
+        best = std::move(f);
+      if (close && !out_of_airspace) break;
+    }
+    // Only a route that arrives and beats the direct flight, airspace counted, is another start.
+    if (best && scoreInAirspace(*best) < scoreInAirspace(direct.best)) found.push_back(std::move(*best));
+  }
+  std::stable_sort(found.begin(), found.end(),
+                   [](const Flight& a, const Flight& c) { return scoreInAirspace(a) < scoreInAirspace(c); });
+  std::vector<InitialGuess> out;
+  for (Flight& f : found) out.push_back(std::move(f.guess));
+  return out;
 }
 
 }  // namespace ascent_planner
