@@ -355,6 +355,7 @@ TEST(Planner, TheSharedSoundingPlansForCases2To4AndCutWithHoldWind) {
     }
 }
 
+namespace {
 // A station in `sc`'s wind and weights: altitude, north, east (m), the arrival heading and the
 // launch heading (rad), as `sweep` draws them; planned with the default options.
 PlanResult planStation(Scenario sc, double altitude_m, double north_m, double east_m, double heading_rad,
@@ -367,6 +368,7 @@ PlanResult planStation(Scenario sc, double altitude_m, double north_m, double ea
   validateScenario(sc, test::defaultConfig());
   return planAscent(test::modelFor(sc), sc, test::planOptions());
 }
+}  // namespace
 
 // A station in the jet stream (one of `sweep --seed 1`'s) that the guidance law's guess cannot
 // start: climbing through a jet stronger than the airship it drifts far downwind and never

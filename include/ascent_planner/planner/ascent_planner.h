@@ -122,7 +122,7 @@ struct StageReport {
                        ///< continuation), "solve_screened" (a requested grid's solve with rows left out,
                        ///< solved again), "solve", "refine"; "warm_" first on a failed warm start,
                        ///< "direct_" on a failed plan that an upwind guess planned again, "upwind_"
-                       ///< on an upwind guess's failed plan (planAscent)
+                       ///< on an upwind guess's failed or cancelled plan (planAscent)
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason
   int nodes = 0;

@@ -989,8 +989,9 @@ PlanResult after(const PlanResult& first, PlanResult second, const std::string& 
   return second;
 }
 
-/// A plan that failed without running out of time: a request the solver could not make feasible
-/// from its start, or whose solution the verifier does not reproduce.
+/// A plan that failed with more than a second of the plan's time left: a request the solver could
+/// not make feasible from its start, or whose solution the verifier does not reproduce, or, with
+/// `timeout_too`, a stage that ran out of its own time.
 bool failedInTime(const PlanResult& r, const PlanOptions& opt, bool timeout_too) {
   const bool failed = r.status == PlanStatus::kNotConverged || r.status == PlanStatus::kVerificationFailed ||
                       (timeout_too && r.status == PlanStatus::kTimeout);
@@ -1029,7 +1030,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     cold.warm_start.reset();
     cold.max_time_s = opt.max_time_s - r.solve_time_s;
     PlanResult u = planOnce(model, scenario, cold, &up);
-    if (u.success || u.status == PlanStatus::kCancelled) {  // a cancellation ends the plan
+    if (u.success) {
       for (std::size_t k = 0; k < direct_stages; ++k) r.stages[k].name = "direct_" + r.stages[k].name;
       return after(r, std::move(u), "", "from an upwind guess after the guidance law's failed");
     }
@@ -1037,7 +1038,14 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     r.iterations += u.iterations;
     r.evaluations += u.evaluations;
     r.solve_time_s += u.solve_time_s;
-    r.message += "; from an upwind guess too: " + std::string(toString(u.status));
+    constexpr std::size_t kReasonChars = 200;  // of the upwind plan's message, in the first's
+    r.message += "; from an upwind guess too: " + std::string(toString(u.status)) + " (" +
+                 u.message.substr(0, kReasonChars) + (u.message.size() > kReasonChars ? "...)" : ")");
+    if (u.status == PlanStatus::kCancelled) {  // a cancellation ends the plan
+      r.status = PlanStatus::kCancelled;
+      r.solver_status = u.solver_status;
+      return r;
+    }
   }
   return r;
 }

@@ -37,11 +37,13 @@ double alphaForNormalForce(const AirshipDynamics& m, const State& x, double thro
 /// One flight of the guidance law with a given arrival circle.
 struct Flight {
   InitialGuess guess;
-  double score = std::numeric_limits<double>::infinity();  ///< s: final time plus misses and excursions
+  /// s: final time plus terminal misses (scoreInAirspace adds leaving the airspace)
+  double score = std::numeric_limits<double>::infinity();
   /// Where the flight first reached the station's altitude (north, east, m), if it did.
   std::optional<std::pair<double, double>> at_altitude;
-  /// Where the climb began (north, east, m): the start, or the end of the positioning leg.
-  std::pair<double, double> climb_start{0.0, 0.0};
+  /// Where the approach began (north, east, m): the start, or the end of the last positioning leg
+  /// (the climb's start on the low route, the descent's on the cruise).
+  std::pair<double, double> approach_start{0.0, 0.0};
   double excursion_m = 0.0;  ///< the largest distance outside the airspace box of Eq. 26
   /// The largest distances (m) beyond the airspace's north, south, east and west bounds (0 inside).
   double beyond_north_m = 0.0, beyond_south_m = 0.0, beyond_east_m = 0.0, beyond_west_m = 0.0;
@@ -54,10 +56,13 @@ struct Positioning {
   double north_m = 0.0, east_m = 0.0, altitude_m = 0.0;
 };
 
-/// How far (m) state x is outside the airspace box of Eq. 26 (0 inside).
-double excursion(const ConstraintBounds& b, const State& x) {
+constexpr double kAirspaceMarginM = 5000.0;  ///< m, how far inside its bounds a leg's point stays
+
+/// How far (m) state x is outside the airspace box of Eq. 26 (0 inside); `ceiling_m` is the
+/// altitude bound above the site (altitude_max_m is above sea level).
+double excursion(const ConstraintBounds& b, double ceiling_m, const State& x) {
   return std::max({0.0, b.north_min_m - x(kNorth), x(kNorth) - b.north_max_m, b.east_min_m - x(kEast),
-                   x(kEast) - b.east_max_m, b.altitude_min_m - x(kAltitude), x(kAltitude) - b.altitude_max_m});
+                   x(kEast) - b.east_max_m, b.altitude_min_m - x(kAltitude), x(kAltitude) - ceiling_m});
 }
 
 /// The guidance law (the same for every request):
@@ -84,7 +89,7 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
   const double ce = bc.target_east_m + direction * radius_m * std::cos(psi_f);
   State x = bc.initial;
   Flight out;
-  out.climb_start = std::make_pair(x(kNorth), x(kEast));
+  out.approach_start = std::make_pair(x(kNorth), x(kEast));
   std::vector<double> times;
   std::vector<Control> controls;
   Trajectory& flown = out.guess.flown;
@@ -93,21 +98,30 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
   std::size_t best_k = 0;
   // A positioning leg is flown until within kArrivedM of its point, or until an hour passes in
   // which it closed in by less than kProgressM (a wind stronger than the airship at its altitude).
-  constexpr double kArrivedM = 2000.0, kProgressM = 1000.0, kProgressWindowS = 3600.0;
+  constexpr double kArrivedM = 2000.0, kProgressM = 1000.0, kProgressWindowS = 3600.0, kLegAltitudeM = 100.0;
   std::size_t leg_index = 0;
   bool positioning = !legs.empty();
   double window_start_t = 0.0;
   double window_start_d = positioning ? std::hypot(legs[0].north_m - x(kNorth), legs[0].east_m - x(kEast)) : 0.0;
   for (double t = 0.0; t <= kMaxTime; t += dt) {
     const double V = std::max(x(kSpeed), 0.5);
+    // The wind triangle: the heading that flies a ground course, crabbing into the cross wind.
+    const WindSample w = m.wind().at(x(kAltitude));
+    const double vh = V * std::cos(x(kGamma));
+    const auto headingFor = [&](double c) {
+      const double cross = -w.north_mps * std::sin(c) + w.east_mps * std::cos(c);
+      return c - std::asin(std::clamp(cross / std::max(vh, 0.1), -1.0, 1.0));
+    };
     double course = 0.0;
     if (positioning) {
       const Positioning& leg = legs[leg_index];
       const double dn = leg.north_m - x(kNorth), de = leg.east_m - x(kEast), d = std::hypot(dn, de);
       course = std::atan2(de, dn);
-      // The progress is judged once the airship heads for the point (a turn at 5 deg of bank
-      // takes hours near the ground, where the turn radius is ~80 km).
-      if (std::abs(wrapToPi(course - x(kHeading))) > deg2rad(30.0)) {
+      // The progress is judged once the airship flies the leg: at its altitude (a climb to a
+      // cruise through the jet loses ground on the way) and on the heading for the point (a turn
+      // at 5 deg of bank takes hours near the ground, where the turn radius is ~80 km).
+      if (std::abs(wrapToPi(headingFor(course) - x(kHeading))) > deg2rad(30.0) ||
+          std::abs(leg.altitude_m - x(kAltitude)) > kLegAltitudeM) {
         window_start_t = t;
         window_start_d = d;
       } else if (t - window_start_t >= kProgressWindowS) {
@@ -122,7 +136,7 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
         window_start_d = std::hypot(legs[leg_index].north_m - x(kNorth), legs[leg_index].east_m - x(kEast));
         course = std::atan2(legs[leg_index].east_m - x(kEast), legs[leg_index].north_m - x(kNorth));
       }
-      if (!positioning) out.climb_start = std::make_pair(x(kNorth), x(kEast));
+      if (!positioning) out.approach_start = std::make_pair(x(kNorth), x(kEast));
     }
     const double dh = (positioning ? legs[leg_index].altitude_m : bc.target_altitude_m) - x(kAltitude);
     // Vertical channel.
@@ -135,10 +149,7 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
       const double bearing = std::atan2(re, rn);
       course = bearing + direction * (0.5 * kPi + std::atan(kFieldGain * (d - radius_m) / radius_m));
     }
-    const WindSample w = m.wind().at(x(kAltitude));
-    const double vh = V * std::cos(x(kGamma));
-    const double cross = -w.north_mps * std::sin(course) + w.east_mps * std::cos(course);
-    const double heading = course - std::asin(std::clamp(cross / std::max(vh, 0.1), -1.0, 1.0));
+    const double heading = headingFor(course);
     const double phi = clampAbs(kBankGain * wrapToPi(heading - x(kHeading)), b.bank_max_rad);
     const double mT = m.mass().at(m.atmosphere().at(x(kAltitude)).density_kgpm3).total_mass_kg;
     const double normal = mT * V * (gamma_ref - x(kGamma)) / kTauGamma + m.mass().netWeight() * std::cos(x(kGamma));
@@ -148,7 +159,7 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
     flown.time_s.push_back(t);
     flown.states.push_back(x);
     flown.controls.push_back(u);
-    out.excursion_m = std::max(out.excursion_m, excursion(b, x));
+    out.excursion_m = std::max(out.excursion_m, excursion(b, b.altitude_max_m - m.siteElevation(), x));
     out.beyond_north_m = std::max(out.beyond_north_m, x(kNorth) - b.north_max_m);
     out.beyond_south_m = std::max(out.beyond_south_m, b.north_min_m - x(kNorth));
     out.beyond_east_m = std::max(out.beyond_east_m, x(kEast) - b.east_max_m);
@@ -251,48 +262,65 @@ std::vector<InitialGuess> upwindGuesses(const AirshipDynamics& m, const Scenario
   constexpr int kLegFlights = 6;
   // A start longer than this (s) is no start: the plans it led to in the sweeps were 8-14 h
   // flights that the jet's wind-shear instability keeps any open-loop replay from reproducing, or
-  // none, after 10-30 s of solves (docs/BENCHMARKS.md "The upwind guess").
+  // none, after 10-30 s of solves (docs/BENCHMARKS.md "Upwind guesses").
   constexpr double kMaxUpwindFlightS = 12.0 * 3600.0;
-  constexpr double kAirspaceMarginM = 5000.0, kCloseEnoughM = 1000.0, kCruiseStepM = 250.0, kCeilingMarginM = 500.0;
+  constexpr double kCloseEnoughM = 1000.0, kCruiseStepM = 250.0, kCeilingMarginM = 500.0;
   const ConstraintBounds& b = s.bounds;
+  // A point kAirspaceMarginM inside the airspace's horizontal bounds (its middle on an axis
+  // narrower than twice that).
+  const auto within = [](double v, double lo, double hi) {
+    return lo + kAirspaceMarginM <= hi - kAirspaceMarginM ? std::clamp(v, lo + kAirspaceMarginM, hi - kAirspaceMarginM)
+                                                          : 0.5 * (lo + hi);
+  };
   const auto inside = [&](double north, double east) {
-    return std::make_pair(std::clamp(north, b.north_min_m + kAirspaceMarginM, b.north_max_m - kAirspaceMarginM),
-                          std::clamp(east, b.east_min_m + kAirspaceMarginM, b.east_max_m - kAirspaceMarginM));
+    return std::make_pair(within(north, b.north_min_m, b.north_max_m), within(east, b.east_min_m, b.east_max_m));
   };
   std::vector<Flight> found;  // each route's best flight that arrives
   struct Route {
     double altitude_m;
-    std::pair<double, double> climb_start, reached;  ///< the first leg: climb_start + (station - reached)
-    bool low_leg_first;                              ///< a low leg moves the climb back into the airspace
+    /// The route's leg point is first approach_start + (station - reached).
+    std::pair<double, double> approach_start, reached;
+    bool low_leg_first;  ///< a low leg moves the climb back into the airspace
   };
   std::vector<Route> routes;
   const std::pair<double, double> station{bc.target_north_m, bc.target_east_m};
   const double h0 = bc.initial(kAltitude);
-  if (direct.best.at_altitude) routes.push_back({h0, direct.best.climb_start, *direct.best.at_altitude, false});
+  if (direct.best.at_altitude) routes.push_back({h0, direct.best.approach_start, *direct.best.at_altitude, false});
   const auto gain = [&](double h) {
     const double T = m.thrust().maxThrust(h, 0.0).thrust_n;
     const WindSample w = m.wind().at(h);
     return power / std::max(T, 1.0) - std::hypot(w.north_mps, w.east_mps);
   };
   double cruise = bc.target_altitude_m;
-  for (double h = bc.target_altitude_m; h <= b.altitude_max_m - kCeilingMarginM; h += kCruiseStepM)
+  const double ceiling = b.altitude_max_m - m.siteElevation();  // above the site, as the states' altitude
+  for (double h = bc.target_altitude_m; h <= ceiling - kCeilingMarginM; h += kCruiseStepM)
     if (gain(h) > gain(cruise)) cruise = h;
   if (cruise > bc.target_altitude_m) routes.push_back({cruise, station, station, true});
   for (const Route& route : routes) {
     std::optional<Flight> best;
-    std::pair<double, double> reached = route.reached, climb_start = route.climb_start;
+    std::pair<double, double> reached = route.reached, approach_start = route.approach_start;
     std::optional<std::pair<double, double>> low;  // the low leg's point, once one is needed
+    std::vector<Positioning> last;                 // the legs of the last flight
     for (int k = 0; k < kLegFlights; ++k) {
       const double miss_n = station.first - reached.first, miss_e = station.second - reached.second;
       std::vector<Positioning> legs;
       if (low) legs.push_back({low->first, low->second, h0});
-      const std::pair<double, double> p = inside(climb_start.first + miss_n, climb_start.second + miss_e);
+      const std::pair<double, double> p = inside(approach_start.first + miss_n, approach_start.second + miss_e);
       legs.push_back({p.first, p.second, route.altitude_m});
+      const auto same = [](const Positioning& a, const Positioning& c) {
+        return std::hypot(a.north_m - c.north_m, a.east_m - c.east_m) < 1.0 && a.altitude_m == c.altitude_m;
+      };
+      if (legs.size() == last.size() && std::equal(legs.begin(), legs.end(), last.begin(), same))
+        break;  // the same flight again (a point held at the airspace's edge)
+      last = legs;
       Flight f = flyGuidance(m, s, direct.radius_m, direct.direction, kDt, legs);
       if (!f.at_altitude) break;
       reached = *f.at_altitude;
-      climb_start = f.climb_start;
-      const bool out_of_airspace = f.excursion_m > 0.0;
+      approach_start = f.approach_start;
+      // Out of the airspace horizontally, by more than a metre (a low leg at the floor may dip
+      // below it by centimetres).
+      const bool out_of_airspace =
+          std::max({f.beyond_north_m, f.beyond_south_m, f.beyond_east_m, f.beyond_west_m}) > 1.0;
       if (route.low_leg_first && out_of_airspace) {
         std::pair<double, double> q = low.value_or(std::make_pair(bc.initial(kNorth), bc.initial(kEast)));
         if (f.beyond_north_m > 0.0) q.first -= f.beyond_north_m + kAirspaceMarginM;
