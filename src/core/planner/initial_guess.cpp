@@ -44,9 +44,15 @@ struct Flight {
   /// Where the approach began (north, east, m): the start, or the end of the last positioning leg
   /// (the climb's start on the low route, the descent's on the cruise).
   std::pair<double, double> approach_start{0.0, 0.0};
-  double excursion_m = 0.0;  ///< the largest distance outside the airspace box of Eq. 26
-  /// The largest distances (m) beyond the airspace's north, south, east and west bounds (0 inside).
-  double beyond_north_m = 0.0, beyond_south_m = 0.0, beyond_east_m = 0.0, beyond_west_m = 0.0;
+  /// The largest distances (m) beyond the airspace's north, south, east and west bounds, and
+  /// below its floor or above its ceiling (0 inside).
+  double beyond_north_m = 0.0, beyond_south_m = 0.0, beyond_east_m = 0.0, beyond_west_m = 0.0, beyond_altitude_m = 0.0;
+  /// The largest distance (m) horizontally outside the airspace box of Eq. 26.
+  double horizontalExcursion() const {
+    return std::max({beyond_north_m, beyond_south_m, beyond_east_m, beyond_west_m});
+  }
+  /// The largest distance (m) outside the airspace box of Eq. 26.
+  double excursion() const { return std::max(horizontalExcursion(), beyond_altitude_m); }
 };
 
 /// A positioning leg before the approach: a flight at `altitude_m` (climbing or descending to it)
@@ -57,13 +63,6 @@ struct Positioning {
 };
 
 constexpr double kAirspaceMarginM = 5000.0;  ///< m, how far inside its bounds a leg's point stays
-
-/// How far (m) state x is outside the airspace box of Eq. 26 (0 inside); `ceiling_m` is the
-/// altitude bound above the site (altitude_max_m is above sea level).
-double excursion(const ConstraintBounds& b, double ceiling_m, const State& x) {
-  return std::max({0.0, b.north_min_m - x(kNorth), x(kNorth) - b.north_max_m, b.east_min_m - x(kEast),
-                   x(kEast) - b.east_max_m, b.altitude_min_m - x(kAltitude), x(kAltitude) - ceiling_m});
-}
 
 /// The guidance law (the same for every request):
 ///  - vertical: full throttle, a climb (or descent) at 95 % of the steepest allowed path angle
@@ -159,11 +158,13 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
     flown.time_s.push_back(t);
     flown.states.push_back(x);
     flown.controls.push_back(u);
-    out.excursion_m = std::max(out.excursion_m, excursion(b, b.altitude_max_m - m.siteElevation(), x));
     out.beyond_north_m = std::max(out.beyond_north_m, x(kNorth) - b.north_max_m);
     out.beyond_south_m = std::max(out.beyond_south_m, b.north_min_m - x(kNorth));
     out.beyond_east_m = std::max(out.beyond_east_m, x(kEast) - b.east_max_m);
     out.beyond_west_m = std::max(out.beyond_west_m, b.east_min_m - x(kEast));
+    // altitude_max_m is above sea level, the states' altitude above the site
+    out.beyond_altitude_m = std::max({out.beyond_altitude_m, b.altitude_min_m - x(kAltitude),
+                                      x(kAltitude) - (b.altitude_max_m - m.siteElevation())});
     if (!positioning && std::abs(dh) < 20.0 && !at_altitude) {
       at_altitude = true;
       out.at_altitude = std::make_pair(x(kNorth), x(kEast));
@@ -207,7 +208,7 @@ Flight flyGuidance(const AirshipDynamics& m, const Scenario& s, double radius_m,
 }
 
 /// A flight's score with leaving the airspace counted as a miss of that distance.
-double scoreInAirspace(const Flight& f) { return f.score + f.excursion_m / 10.0; }
+double scoreInAirspace(const Flight& f) { return f.score + f.excursion() / 10.0; }
 
 constexpr double kDt = 20.0;  ///< s, the guidance law's step
 
@@ -245,7 +246,7 @@ InitialGuess guidanceGuess(const AirshipDynamics& m, const Scenario& s) { return
 
 std::vector<InitialGuess> upwindGuesses(const AirshipDynamics& m, const Scenario& s) {
   const Direct direct = directFlights(m, s);
-  if (direct.best.guess.arrived && direct.best.excursion_m <= 0.0) return {};
+  if (direct.best.guess.arrived && direct.best.excursion() <= 0.0) return {};
   const BoundaryConditions& bc = s.boundary;
   const double power = direct.trim_power_w;
   // The climb drifts with a wind stronger than the airship (the jet stream) out of the airspace or
@@ -301,15 +302,15 @@ std::vector<InitialGuess> upwindGuesses(const AirshipDynamics& m, const Scenario
     std::pair<double, double> reached = route.reached, approach_start = route.approach_start;
     std::optional<std::pair<double, double>> low;  // the low leg's point, once one is needed
     std::vector<Positioning> last;                 // the legs of the last flight
+    const auto same = [](const Positioning& a, const Positioning& c) {
+      return std::hypot(a.north_m - c.north_m, a.east_m - c.east_m) < 1.0 && a.altitude_m == c.altitude_m;
+    };
     for (int k = 0; k < kLegFlights; ++k) {
       const double miss_n = station.first - reached.first, miss_e = station.second - reached.second;
       std::vector<Positioning> legs;
       if (low) legs.push_back({low->first, low->second, h0});
       const std::pair<double, double> p = inside(approach_start.first + miss_n, approach_start.second + miss_e);
       legs.push_back({p.first, p.second, route.altitude_m});
-      const auto same = [](const Positioning& a, const Positioning& c) {
-        return std::hypot(a.north_m - c.north_m, a.east_m - c.east_m) < 1.0 && a.altitude_m == c.altitude_m;
-      };
       if (legs.size() == last.size() && std::equal(legs.begin(), legs.end(), last.begin(), same))
         break;  // the same flight again (a point held at the airspace's edge)
       last = legs;
@@ -319,8 +320,7 @@ std::vector<InitialGuess> upwindGuesses(const AirshipDynamics& m, const Scenario
       approach_start = f.approach_start;
       // Out of the airspace horizontally, by more than a metre (a low leg at the floor may dip
       // below it by centimetres).
-      const bool out_of_airspace =
-          std::max({f.beyond_north_m, f.beyond_south_m, f.beyond_east_m, f.beyond_west_m}) > 1.0;
+      const bool out_of_airspace = f.horizontalExcursion() > 1.0;
       if (route.low_leg_first && out_of_airspace) {
         std::pair<double, double> q = low.value_or(std::make_pair(bc.initial(kNorth), bc.initial(kEast)));
         if (f.beyond_north_m > 0.0) q.first -= f.beyond_north_m + kAirspaceMarginM;
