@@ -1,11 +1,13 @@
 // Slow end-to-end solves with the default planner options (config/planner.yaml): the paper's four
 // cases, real soundings, a mid-flight replan, and the requests that must fail.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -460,18 +462,25 @@ TEST(Planner, CancellingFromTheProgressCallbackStopsThePlan) {
   EXPECT_NE(r.message.find("CANCELLED"), std::string::npos) << r.message;
 }
 
-// The time limit ends a plan in time wherever it falls: here about a third into case 4's solve
-// stage (its coarse stage takes about half of its 3 s; on a slower run it falls in the coarse
-// stage). TIMEOUT, and no stage runs on past it (a failed solve's point is not polished).
+// The time limit ends a plan in time wherever it falls. Each iteration is slowed by 40 ms in the
+// progress callback, so case 4 (60-90 iterations of the coarse stage and as many of the solve) needs
+// well over 4 s on any machine and the 1.5 s limit falls inside its coarse or solve stage, however
+// fast or loaded the machine (a limit taken from an earlier run's timing let a faster second run
+// finish). TIMEOUT, and no stage runs on past it (a failed solve's point is not polished).
 TEST(Planner, TheTimeLimitEndsThePlanInTime) {
   const Scenario& sc = test::scenarios().get("case4");
-  const PlanResult full = planFor("case4");
-  ASSERT_GE(full.stages.size(), 2u);
   PlanOptions po = test::planOptions();
-  po.max_time_s = full.stages[0].solve_time_s + 0.3 * full.stages[1].solve_time_s;
+  po.max_time_s = 1.5;
+  int iterations = 0;
+  po.on_iteration = [&iterations](const IterationInfo&) {
+    ++iterations;
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    return true;
+  };
   const PlanResult r = planAscent(test::modelFor(sc), sc, po);
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.status, PlanStatus::kTimeout) << r.message;
+  EXPECT_GT(iterations, 0) << "the limit fell before any solve";
   EXPECT_LE(r.solve_time_s, po.max_time_s + 0.5) << r.message;
 }
 
