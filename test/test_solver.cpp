@@ -361,14 +361,14 @@ namespace {
 // A station in `sc`'s wind and weights: altitude, north, east (m), the arrival heading and the
 // launch heading (rad), as `sweep` draws them; planned with the default options.
 PlanResult planStation(Scenario sc, double altitude_m, double north_m, double east_m, double heading_rad,
-                       double launch_heading_rad) {
+                       double launch_heading_rad, const PlanOptions& po = test::planOptions()) {
   sc.boundary.target_altitude_m = altitude_m;
   sc.boundary.target_north_m = north_m;
   sc.boundary.target_east_m = east_m;
   sc.boundary.target_heading_rad = heading_rad;
   sc.boundary.initial(kHeading) = launch_heading_rad;
   validateScenario(sc, test::defaultConfig());
-  return planAscent(test::modelFor(sc), sc, test::planOptions());
+  return planAscent(test::modelFor(sc), sc, po);
 }
 }  // namespace
 
@@ -404,6 +404,38 @@ TEST(Planner, AJetStreamStationTheContinuationCannotReachPlansFromAnUpwindGuess)
   EXPECT_EQ(r.stages.front().name.rfind("direct_", 0), 0u) << "the guidance law planned it: pick a harder station";
   EXPECT_EQ(r.stages.back().name, "refine");
   EXPECT_NE(r.message.find("upwind guess"), std::string::npos) << r.message;
+}
+
+// The same station, cancelled from the progress callback at the upwind plan's first iteration
+// (the first stage after the wind continuation's that is none of its): the plan ends at once,
+// CANCELLED, never a success, with the first plan's stages and the cancelled one's after them.
+TEST(Planner, CancellingDuringAnUpwindPlanEndsThePlan) {
+  PlanOptions po = test::planOptions();
+  bool continued = false;
+  std::string cancelled_in;
+  std::chrono::steady_clock::time_point cancelled_at;
+  po.on_iteration = [&](const IterationInfo& info) {
+    if (!cancelled_in.empty()) return false;
+    if (info.stage.rfind("wind_", 0) == 0) {
+      continued = true;
+      return true;
+    }
+    if (!continued) return true;
+    cancelled_in = info.stage;
+    cancelled_at = std::chrono::steady_clock::now();
+    return false;
+  };
+  const PlanResult r = planStation(test::scenarios().get("case4"), 17213.132374378616, -29791.018709613716,
+                                   47728.443527159907, deg2rad(300.68867184511203), deg2rad(52.673840080136664), po);
+  const double after_cancel_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - cancelled_at).count();
+  ASSERT_EQ(cancelled_in, "coarse") << "the upwind plan never started: " << r.message;
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.status, PlanStatus::kCancelled) << r.message;
+  EXPECT_LT(after_cancel_s, 0.5);  // issue 10: a cancelled solve returns within 0.5 s
+  ASSERT_FALSE(r.stages.empty());
+  EXPECT_EQ(r.stages.front().name.rfind("wind_", 0), 0u) << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages.back().name, "upwind_coarse") << stagesSummary(r.stages);
+  EXPECT_NE(r.message.find("from an upwind guess too: CANCELLED"), std::string::npos) << r.message;
 }
 
 // A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ascent_planner/dynamics/simulation.h"
 #include "ascent_planner/environment/scaled_wind.h"
 #include "ascent_planner/math/angles.h"
 #include "ascent_planner/nlp/feasibility_polish.h"
@@ -199,7 +200,7 @@ struct StageLimits {
   /// defaults (SolverOptions).
   bool start_only = false;
   /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
-  std::vector<char> segment_rows;
+  std::vector<char> segment_rows{};
   /// Iterations and seconds an earlier attempt of the same stage spent: taken off its limits.
   int spent_iterations = 0;
   double spent_s = 0.0;
@@ -530,8 +531,8 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
 /// `factor` times finer than the `steps` they were verified on: a plan whose end depends on the
 /// integration step (the jet's wind-shear instability amplifies RK4's error) is no plan.
 double finerReplayMiss(const PlanContext& c, const ControlSchedule& u, int steps) {
-  const VerificationReport fine = verifyPlan(c.model, c.scenario, u, kReplayFactor * steps, c.options.tolerances);
-  const State& xf = fine.trajectory.states.back();
+  const Trajectory fine = simulate(c.model, c.scenario.boundary.initial, u, kReplayFactor * steps);
+  const State& xf = fine.states.back();
   const BoundaryConditions& bc = c.scenario.boundary;
   return std::max(std::hypot(xf(kNorth) - bc.target_north_m, xf(kEast) - bc.target_east_m),
                   std::abs(xf(kAltitude) - bc.target_altitude_m));
