@@ -438,6 +438,24 @@ TEST(Planner, CancellingDuringAnUpwindPlanEndsThePlan) {
   EXPECT_NE(r.message.find("from an upwind guess too: CANCELLED"), std::string::npos) << r.message;
 }
 
+// A jet-stream station (`sweep --seed 3`'s station_jet_0: 15.6 km up, 40.8 km N, 45.4 km W) whose
+// wind continuation's calm-air solve, like its calm-air twin's coarse solve, fails with the exact
+// Hessian: retried with the limited-memory one (`wind_0_limited_memory`), the continuation
+// carries it to the full jet and the request plans.
+TEST(Planner, AContinuationWhoseCalmAirSolveFailsStartsFromTheLimitedMemoryOne) {
+  const PlanResult r = planStation(test::scenarios().get("case2"), 15565.799043608453, 40793.885096203943,
+                                   -45440.570480444338, deg2rad(204.95207728443154), deg2rad(157.34229850616794));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  std::vector<std::string> names;
+  for (const StageReport& st : r.stages) names.push_back(st.name);
+  ASSERT_GE(names.size(), 3u) << stagesSummary(r.stages);
+  EXPECT_EQ(names[0], "wind_0") << "the calm-air solve planned: pick a harder station";
+  EXPECT_EQ(names[1], "wind_0_limited_memory") << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages[1].status, "CONVERGED") << stagesSummary(r.stages);
+}
+
 // A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose
 // coarse solve from the guess fails Ipopt's restoration with the exact Hessian: with no wind
 // continuation to follow, the coarse solve is tried again with the limited-memory Hessian, and the

@@ -118,11 +118,12 @@ const char* toString(PlanStatus status);
 
 /// One phase of a plan (solve, refine, ...), as reported to the user.
 struct StageReport {
-  std::string name;    ///< "coarse", "coarse_limited_memory" (its calm-air retry), "wind_<lambda>" (the wind
-                       ///< continuation), "solve_screened" (a requested grid's solve with rows left out,
-                       ///< solved again), "solve", "refine"; "warm_" first on a failed warm start,
-                       ///< "direct_" on a failed plan that an upwind guess planned again, "upwind_"
-                       ///< on an upwind guess's failed or cancelled plan (planAscent)
+  /// "coarse", "coarse_limited_memory" (its calm-air retry), "wind_<lambda>" (the wind
+  /// continuation; "wind_0_limited_memory" its calm-air retry), "solve_screened" (a requested
+  /// grid's solve with rows left out, solved again), "solve", "refine"; "warm_" first on a failed
+  /// warm start, "direct_" on a failed plan that an upwind guess planned again, "upwind_" on an
+  /// upwind guess's failed or cancelled plan (planAscent)
+  std::string name;
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason
   int nodes = 0;

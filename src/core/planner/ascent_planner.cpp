@@ -373,7 +373,8 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 ///   where it is good);
 /// - a replan warm-started from a plan made in another wind (a new wind estimate: `from` is the
 ///   plan's wind, `warm` the plan's remainder): the old plan is a near-solution in its own wind.
-/// The coarse problem is solved in `from` first, then in the blend (1 - lambda) from + lambda wind
+/// The coarse problem is solved in `from` first (from the ground, once more with the limited-memory
+/// Hessian if that is no good start), then in the blend (1 - lambda) from + lambda wind
 /// towards lambda = 1 (first step: half of it from the ground, all of it for a replan, which is the
 /// direct replan in the new wind), each solve from the last one's point and multipliers; a step
 /// that fails is halved (from the ground only: a replan's continuation that fails its one step
@@ -415,10 +416,11 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     first = startFrom(calm_guess.controls, calm_guess.flown);
   }
   const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, first.controls.endTime(), spi));
-  const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
-    PlanContext at{c.model, blended(lambda), c.scenario, c.options, c.start, c.result};
+  const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier,
+                           const PlanOptions& options, const char* suffix = "") {
+    PlanContext at{c.model, blended(lambda), c.scenario, options, c.start, c.result};
     std::ostringstream name;
-    name << "wind_" << lambda;
+    name << "wind_" << lambda << suffix;
     // The first solve has the coarse solve's limits; the steps are the continuation's.
     const StageLimits limits = earlier ? StageLimits{kContinuationIterations, kContinuationRestoration,
                                                      c.options.stage_time_limits.continuation_step_s, true, true}
@@ -433,8 +435,20 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     out.stopped = s;
     return true;
   };
-  PhaseResult last = solveAt(0.0, first, nullptr);
-  if (interrupted(last) || !goodStart(last)) return out.last = std::move(last), std::move(out);
+  PhaseResult last = solveAt(0.0, first, nullptr, c.options);
+  if (interrupted(last)) return out.last = std::move(last), std::move(out);
+  // From the ground, a first solve from the guess that is no good start is tried once more with
+  // the limited-memory Hessian, as the coarse solve in calm air is (planOnce): the same solve as a
+  // calm-air request's, which the continuation's first one is (measured: `sweep --seed 3`'s
+  // station_jet_0, whose calm-air twin plans only so); the steps after it have the exact one again.
+  if (!goodStart(last) && !warm && c.options.exact_hessian) {
+    PlanOptions limited = c.options;
+    limited.exact_hessian = false;
+    PhaseResult again = solveAt(0.0, first, nullptr, limited, "_limited_memory");
+    if (interrupted(again)) return out.last = std::move(again), std::move(out);
+    if (goodStart(again)) last = std::move(again);
+  }
+  if (!goodStart(last)) return out.last = std::move(last), std::move(out);
   out.reached = 0.0;
   double step = warm ? kReplanFirstStep : kContinuationFirstStep;
   const double min_step = warm ? kReplanFirstStep : kContinuationMinStep;
@@ -444,7 +458,8 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
        ++solves) {
     const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
-    PhaseResult next = solveAt(lambda, startFrom(n.schedule(last.solver.z), n.trajectory(last.solver.z)), &last);
+    PhaseResult next =
+        solveAt(lambda, startFrom(n.schedule(last.solver.z), n.trajectory(last.solver.z)), &last, c.options);
     if (interrupted(next)) return out.last = std::move(next), std::move(out);
     if (!goodStart(next)) {
       step = 0.5 * (lambda - out.reached);
