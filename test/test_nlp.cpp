@@ -2,10 +2,12 @@
 // derivatives against finite differences, the Hessian against differences of the gradient, the
 // constraint set the verifier shares, the polish, the optimality check, both backends on a known
 // problem, and one small plan per backend.
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -567,6 +569,15 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
     SolverOptions c;
     c.on_iteration = [](const IterationInfo&) { return false; };
     EXPECT_EQ(makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), c).status, SolverStatus::kCancelled) << toString(b);
+    SolverOptions t;  // an iteration that outlasts the time limit ends the solve there
+    t.max_time_s = 0.02;
+    t.on_iteration = [](const IterationInfo&) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      return true;
+    };
+    const SolverResult late = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), t);
+    EXPECT_EQ(late.status, SolverStatus::kTimeLimit) << toString(b) << ": " << late.detail;
+    EXPECT_LT(late.solve_time_s, 1.0) << toString(b);
     if (b == SolverBackend::kIpopt) {  // a dual infeasibility beyond the bound: diverging
       SolverOptions d;
       d.max_dual_infeasibility = 1e-3;

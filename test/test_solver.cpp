@@ -118,13 +118,15 @@ TEST(Planner, Table3TrendsHoldBetweenConvergedPlans) {
   EXPECT_GT(c2.verification.max_east_m, 50000.0);
 }
 
-// NLopt's SLSQP, the paper's SQP family, plans case 1 too (on its interval-envelope rows).
+// NLopt's SLSQP, the paper's SQP family, plans case 1 too (on its interval-envelope rows), to its
+// own convergence: its one stage has only the plan's deadline (no Ipopt stage limit cuts it).
 TEST(Planner, SlsqpPlansCase1) {
   const Scenario& sc = test::scenarios().get("case1");
   PlanOptions po = test::planOptions();
   po.backend = SolverBackend::kSlsqp;
   const PlanResult r = planAscent(test::modelFor(sc), sc, po);
   ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.solver_status, SolverStatus::kConverged) << r.message;
   expectPapersTolerances(r.verification);
   // Its interval envelopes are conservative (never below the steps' maximum): a few % slower.
   EXPECT_LT(r.final_time_s / 3600.0, 1.06 * 4.41);

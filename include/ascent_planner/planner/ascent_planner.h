@@ -55,10 +55,11 @@ struct StageTimeLimits {
   double continuation_step_s = 5.0;
   /// All the wind continuation's steps after its first solve.
   double continuation_s = 20.0;
-  /// The requested grid's solve: from a coarse point it converged in at most 1.9 s (15-55
-  /// iterations) in the sweeps, and a 201-node plan takes ~5 s in all; the ones that failed ran
-  /// 11-96 s, up to 0.6 s an iteration (inertia corrections far from feasible), before Ipopt gave
-  /// up. Stopped here: NOT_CONVERGED, "the requested grid's solve limit".
+  /// Ipopt's solve of the requested grid (SLSQP's, its whole plan, has only max_time_s): from a
+  /// coarse point it converged in at most 1.9 s (15-55 iterations) in the sweeps, and a 201-node
+  /// plan takes ~5 s in all; the ones that failed ran 11-96 s, up to 0.6 s an iteration (inertia
+  /// corrections far from feasible), before Ipopt gave up. Stopped here: NOT_CONVERGED, "the
+  /// requested grid's solve limit".
   double solve_s = 20.0;
   /// Every stage of a warm-started plan (a replan from the previous plan): one that converges does
   /// so in a few seconds; one that does not (a wind that changed, Ipopt's restoration phase on

@@ -34,6 +34,7 @@ struct Context {
   std::chrono::steady_clock::time_point start;
   std::string error;
   bool cancelled = false;
+  bool timed_out = false;  ///< stopped here by options->max_time_s
   nlopt_opt opt = nullptr;
   /// The last major iterate (an evaluation with gradients), its objective and violation.
   Eigen::VectorXd z_last;
@@ -48,6 +49,14 @@ struct Context {
       valid = false;
       problem->evaluate(z_cached, need_grad, data);
       valid = true;
+      // NLopt 2.7.1's SLSQP tests its maxtime only at some points of its loop: with a 20 s limit
+      // it ran case 1 for 28 s to convergence, another time it stopped at 20 s. The limit is held
+      // here too, at every new point.
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (elapsed > options->max_time_s && !cancelled) {
+        timed_out = true;
+        nlopt_force_stop(opt);
+      }
       if (is_objective) {
         ++evaluations;
         if (need_grad) ++iterations;
@@ -220,7 +229,10 @@ SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
       out.status = SolverStatus::kTimeLimit;
       break;
     case NLOPT_FORCED_STOP:
-      out.status = ctx.cancelled ? SolverStatus::kCancelled : SolverStatus::kEvaluationError;
+      out.status = ctx.cancelled   ? SolverStatus::kCancelled
+                   : ctx.timed_out ? SolverStatus::kTimeLimit
+                                   : SolverStatus::kEvaluationError;
+      if (ctx.timed_out && !ctx.cancelled) out.detail += " (the time limit)";
       break;
     case NLOPT_INVALID_ARGS:
       out.status = SolverStatus::kInvalidProblem;

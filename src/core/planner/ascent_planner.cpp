@@ -296,7 +296,12 @@ constexpr double kScreenDistance = 1.0, kScreenKeep = 0.5;
 /// stopped by a time limit, is not solved again. Measured: docs/BENCHMARKS.md "Rows left out".
 PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& start,
                                const PhaseResult* coarse) {
-  const StageLimits all{kMaxStageIterations, -1, c.options.stage_time_limits.solve_s};
+  // The stage's seconds stop Ipopt crawling far from feasible (StageTimeLimits::solve_s). SLSQP has
+  // no coarse stage: this one is its whole plan (28-63 s, docs/BENCHMARKS.md "SLSQP, the paper's
+  // SQP family"), bounded by the plan's own deadline alone.
+  const StageLimits all{kMaxStageIterations, -1,
+                        c.options.backend == SolverBackend::kIpopt ? c.options.stage_time_limits.solve_s
+                                                                   : std::numeric_limits<double>::infinity()};
   const bool near = (coarse != nullptr || c.options.warm_start.has_value()) && !start.states.empty() &&
                     c.options.backend == SolverBackend::kIpopt;
   if (!near) return solvePhase(c, solver, "solve", spi, start, coarse, all);
