@@ -4,10 +4,13 @@
 // problem, and one small plan per backend.
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <string>
 #include <thread>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -593,6 +596,24 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
   }
   EXPECT_EQ(parseSolverBackend("ipopt"), SolverBackend::kIpopt);
   EXPECT_THROW(parseSolverBackend("cplex"), std::invalid_argument);
+}
+
+// Ipopt reads no options file: an `ipopt.opt` in the working directory (one that would stop every
+// solve after its first iteration) changes nothing.
+TEST(Backends, IpoptIgnoresAnOptionsFileInTheWorkingDirectory) {
+  namespace fs = std::filesystem;
+  const fs::path before = fs::current_path();
+  const fs::path dir = fs::temp_directory_path() / ("ascent_ipopt_opt_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "ipopt.opt") << "max_iter 1\nprint_level 5\n";
+  fs::current_path(dir);
+  Toy toy;
+  const SolverResult r = makeSolver(SolverBackend::kIpopt)->solve(toy, Eigen::Vector2d(3, -1), SolverOptions());
+  fs::current_path(before);
+  fs::remove_all(dir);
+  EXPECT_EQ(r.status, SolverStatus::kConverged) << r.detail;
+  EXPECT_GT(r.iterations, 1);
+  EXPECT_NEAR(r.z(0), 0.5, 1e-6);
 }
 
 // The pivot tolerance reaches MUMPS through Ipopt: a valid one solves as before, one Ipopt

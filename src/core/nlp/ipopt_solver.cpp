@@ -340,7 +340,10 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
   }
   SolverResult r;
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  // No options file: Initialize() without one reads `ipopt.opt` from the working directory, so a
+  // stray file there (a user's, the ROS node's ~/.ros) would silently change every plan.
+  std::istringstream no_options_file;
+  if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded) {
     r.z = z0;
     r.status = SolverStatus::kInvalidProblem;
     r.detail = "Ipopt failed to initialize";
