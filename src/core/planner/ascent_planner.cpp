@@ -199,6 +199,11 @@ struct StageLimits {
   /// The stage's point only starts another stage: kStart*Tolerance instead of the backend's
   /// defaults (SolverOptions).
   bool start_only = false;
+  /// A solve from a start with the exact Hessian that ends as no good start (goodStart) is tried
+  /// once more, from the same start, with the limited-memory Hessian, whose positive-definite
+  /// approximation steps more safely far from feasible; its stage is `<name>_limited_memory`, with
+  /// limits of its own, and its result is the stage's when it is a good start (or was stopped).
+  bool limited_memory_retry = false;
   /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
   std::vector<char> segment_rows{};
   /// Iterations and seconds an earlier attempt of the same stage spent: taken off its limits.
@@ -219,6 +224,12 @@ StageBudget stageBudget(const PlanContext& c, const StageLimits& limits) {
   const bool warm = c.options.warm_start.has_value();
   return {warm ? std::min(kMaxWarmIterations, limits.iterations) : limits.iterations,
           (warm ? std::min(limits.seconds, c.options.stage_time_limits.warm_s) : limits.seconds) * c.limitScale()};
+}
+
+/// Whether a coarse phase ended where the requested grid can start from: converged, or stopped
+/// (an iteration limit, a stalled line search) near a feasible point.
+bool goodStart(const PhaseResult& p) {
+  return p.solver.converged() || p.solver.max_violation <= kNearFeasibleViolation;
 }
 
 /// Solves the NLP on a grid of `steps_per_interval` RK4 steps from a warm start (controls and
@@ -275,6 +286,20 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   if (so.warm_start && (warm || limits.warm_pivot_tolerance)) so.pivot_tolerance = kWarmPivotTolerance;
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
+  const auto stopped = [&](const PhaseResult& p) {
+    return p.solver.status == SolverStatus::kCancelled || c.stoppedByDeadline(p.solver.status);
+  };
+  if (limits.limited_memory_retry && so.exact_hessian && c.options.backend == SolverBackend::kIpopt &&
+      !goodStart(out) && !stopped(out)) {
+    PhaseResult again;
+    again.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario, to);
+    so.exact_hessian = false;
+    so.stage = name + "_limited_memory";
+    so.max_time_s = std::max(0.05, std::min(budget.seconds - limits.spent_s, c.remaining()));
+    again.solver = solver.solve(*again.nlp, z0, so);
+    report(c, so.stage, *again.nlp, again.solver);
+    if (goodStart(again) || stopped(again)) return again;
+  }
   return out;
 }
 
@@ -330,12 +355,6 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
   if (!sr.converged()) return solvePhase(c, solver, "solve", spi, start, coarse, rest);
   const MultipleShooting& nf = *first.nlp;
   return solvePhase(c, solver, "solve", spi, startFrom(nf.schedule(sr.z), nf.trajectory(sr.z)), &first, rest);
-}
-
-/// Whether a coarse phase ended where the requested grid can start from: converged, or stopped
-/// (an iteration limit, a stalled line search) near a feasible point.
-bool goodStart(const PhaseResult& p) {
-  return p.solver.converged() || p.solver.max_violation <= kNearFeasibleViolation;
 }
 
 /// Whether a coarse phase ended kilometres from feasible with Ipopt unable to do better (local
@@ -421,16 +440,19 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     first = startFrom(calm_guess.controls, calm_guess.flown);
   }
   const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, first.controls.endTime(), spi));
-  const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier,
-                           const PlanOptions& options, const char* suffix = "") {
-    PlanContext at{c.model, blended(lambda), c.scenario, options, c.start, c.result};
+  const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
+    PlanContext at{c.model, blended(lambda), c.scenario, c.options, c.start, c.result};
     std::ostringstream name;
-    name << "wind_" << lambda << suffix;
-    // The first solve has the coarse solve's limits; the steps are the continuation's.
-    const StageLimits limits = earlier ? StageLimits{kContinuationIterations, kContinuationRestoration,
-                                                     c.options.stage_time_limits.continuation_step_s, true, true}
-                                       : StageLimits{kMaxStageIterations, kCoarseRestoration,
-                                                     c.options.stage_time_limits.coarse_s, false, true};
+    name << "wind_" << lambda;
+    // The first solve has the coarse solve's limits; the steps are the continuation's. From the
+    // ground the first is retried with the limited-memory Hessian, as the coarse solve in calm air
+    // is (planOnce): it is the same solve as a calm-air request's (measured: `sweep --seed 3`'s
+    // station_jet_0, whose calm-air twin plans only so); the steps have the exact Hessian.
+    StageLimits limits = earlier ? StageLimits{kContinuationIterations, kContinuationRestoration,
+                                               c.options.stage_time_limits.continuation_step_s, true, true}
+                                 : StageLimits{kMaxStageIterations, kCoarseRestoration,
+                                               c.options.stage_time_limits.coarse_s, false, true};
+    limits.limited_memory_retry = !earlier && !warm;
     return solvePhase(at, solver, name.str(), steps_per_interval, start, earlier, limits);
   };
   const auto interrupted = [&](const PhaseResult& p) {
@@ -440,19 +462,8 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     out.stopped = s;
     return true;
   };
-  PhaseResult last = solveAt(0.0, first, nullptr, c.options);
+  PhaseResult last = solveAt(0.0, first, nullptr);
   if (interrupted(last)) return out.last = std::move(last), std::move(out);
-  // From the ground, a first solve from the guess that is no good start is tried once more with
-  // the limited-memory Hessian, as the coarse solve in calm air is (planOnce): the same solve as a
-  // calm-air request's, which the continuation's first one is (measured: `sweep --seed 3`'s
-  // station_jet_0, whose calm-air twin plans only so); the steps after it have the exact one again.
-  if (!goodStart(last) && !warm && c.options.exact_hessian) {
-    PlanOptions limited = c.options;
-    limited.exact_hessian = false;
-    PhaseResult again = solveAt(0.0, first, nullptr, limited, "_limited_memory");
-    if (interrupted(again)) return out.last = std::move(again), std::move(out);
-    if (goodStart(again)) last = std::move(again);
-  }
   if (!goodStart(last)) return out.last = std::move(last), std::move(out);
   out.reached = 0.0;
   double step = warm ? kReplanFirstStep : kContinuationFirstStep;
@@ -464,7 +475,7 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
     PhaseResult next =
-        solveAt(lambda, startFrom(n.schedule(last.solver.z), n.trajectory(last.solver.z)), &last, c.options);
+        solveAt(lambda, startFrom(n.schedule(last.solver.z), n.trajectory(last.solver.z)), &last);
     if (interrupted(next)) return out.last = std::move(next), std::move(out);
     if (!goodStart(next)) {
       step = 0.5 * (lambda - out.reached);
@@ -820,26 +831,17 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       const int spi_coarse = coarseStepsPerInterval(coarse_options, start.controls.endTime(), spi);
       // Else the guess is so long (it did not arrive) that no grid is coarser.
       if (spi_coarse * (coarse_options.nodes - 1) < spi * (o.nodes - 1)) {
-        coarse = solvePhase(
-            cc, *solver, "coarse", spi_coarse, start, nullptr,
-            {kMaxStageIterations, kCoarseRestoration,
-             fromGround(c) ? o.stage_time_limits.coarse_s : o.stage_time_limits.mid_flight_coarse_s, false, true});
-        if (stoppedPlan(*coarse)) return stop(*coarse);
         // From the ground where no wind continuation follows (calm air), a coarse solve from the
-        // guess that is no good start is tried once more with the limited-memory Hessian, whose
-        // positive-definite approximation steps more safely far from feasible (measured: `sweep
-        // --seed 2`'s station_calm_17, a restoration failure with the exact Hessian, converges;
-        // the requested grid then has the exact one again).
-        if (!goodStart(*coarse) && o.exact_hessian && fromGround(c) && !continuationApplies(c)) {
-          PlanOptions limited = coarse_options;
-          limited.exact_hessian = false;
-          PlanContext cl{model, optimizer, scenario, limited, t0, res};
-          PhaseResult again =
-              solvePhase(cl, *solver, "coarse_limited_memory", spi_coarse, start, nullptr,
-                         {kMaxStageIterations, kCoarseRestoration, o.stage_time_limits.coarse_s, false, true});
-          if (stoppedPlan(again)) return stop(again);
-          if (goodStart(again)) coarse = std::move(again);
-        }
+        // guess that is no good start is tried once more with the limited-memory Hessian
+        // (StageLimits::limited_memory_retry; measured: `sweep --seed 2`'s station_calm_17, a
+        // restoration failure with the exact Hessian, converges; the requested grid then has the
+        // exact one again). Where a continuation follows, its own calm-air start is retried so.
+        StageLimits limits{kMaxStageIterations, kCoarseRestoration,
+                           fromGround(c) ? o.stage_time_limits.coarse_s : o.stage_time_limits.mid_flight_coarse_s,
+                           false, true};
+        limits.limited_memory_retry = fromGround(c) && !continuationApplies(c);
+        coarse = solvePhase(cc, *solver, "coarse", spi_coarse, start, nullptr, limits);
+        if (stoppedPlan(*coarse)) return stop(*coarse);
       }
       // No coarse solve, or Ipopt could not make it feasible (local infeasibility, its
       // restoration phase failing far from feasible, a limit far from feasible): from this guess
