@@ -2,6 +2,7 @@
 // derivatives against finite differences, the Hessian against differences of the gradient, the
 // constraint set the verifier shares, the polish, the optimality check, both backends on a known
 // problem, and one small plan per backend.
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -10,7 +11,6 @@
 #include <random>
 #include <string>
 #include <thread>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 

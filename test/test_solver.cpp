@@ -458,6 +458,33 @@ TEST(Planner, AContinuationWhoseCalmAirSolveFailsStartsFromTheLimitedMemoryOne) 
   EXPECT_EQ(r.stages[1].status, "CONVERGED") << stagesSummary(r.stages);
 }
 
+// A jet-stream station (`sweep --seed 2`'s station_jet_30: 15.1 km up, 52.2 km N, 13.1 km W,
+// arriving at 328 deg) that neither the guidance law's guess (its wind continuation converges to a
+// 6 h plan whose open-loop replay misses) nor the upwind guesses plan: planned arriving into the
+// wind, then that plan's arrival heading continued to the request's, it plans.
+TEST(Planner, AStationNoGuessPlansIsPlannedArrivingIntoTheWindThenTurned) {
+  const PlanResult r = planStation(test::scenarios().get("case2"), 15128.882121457835, 52204.287351032428,
+                                   -13129.718386834444, deg2rad(327.83598613280833), deg2rad(295.00753518631689));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  EXPECT_EQ(r.message.rfind("from a plan arriving into the wind (", 0), 0u) << r.message;
+  // direct_* (and upwind_*), then into_wind_*, then heading_0 ... heading_1, then the requested grid.
+  const auto starts = [](const std::string& s, const char* p) { return s.rfind(p, 0) == 0; };
+  std::size_t k = 0;
+  for (; k < r.stages.size() && !starts(r.stages[k].name, "into_wind_"); ++k)
+    EXPECT_TRUE(starts(r.stages[k].name, "direct_") || starts(r.stages[k].name, "upwind_")) << stagesSummary(r.stages);
+  ASSERT_GT(k, 0u) << stagesSummary(r.stages);
+  while (k < r.stages.size() && starts(r.stages[k].name, "into_wind_")) ++k;
+  ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages[k].name, "heading_0") << stagesSummary(r.stages);
+  std::size_t last_heading = k;
+  while (last_heading + 1 < r.stages.size() && starts(r.stages[last_heading + 1].name, "heading_")) ++last_heading;
+  EXPECT_EQ(r.stages[last_heading].name, "heading_1") << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages[last_heading].status, "CONVERGED") << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
+}
+
 // A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose
 // coarse solve from the guess fails Ipopt's restoration with the exact Hessian: with no wind
 // continuation to follow, the coarse solve is tried again with the limited-memory Hessian, and the

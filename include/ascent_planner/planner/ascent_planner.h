@@ -122,8 +122,11 @@ struct StageReport {
   /// "coarse", "coarse_limited_memory" (its calm-air retry), "wind_<lambda>" (the wind
   /// continuation; "wind_0_limited_memory" its calm-air retry), "solve_screened" (a requested
   /// grid's solve with rows left out, solved again), "solve", "refine"; "warm_" first on a failed
-  /// warm start, "direct_" on a failed plan that an upwind guess planned again, "upwind_" on an
-  /// upwind guess's failed or cancelled plan (planAscent)
+  /// warm start, "direct_" on a failed plan that an upwind guess or the heading continuation
+  /// planned again, "upwind_" on an upwind guess's failed or cancelled plan, "into_wind_" on the
+  /// plan arriving into the wind that the heading continuation starts from, "heading_<lambda>" (the
+  /// heading continuation: the arrival heading turned from into the wind, lambda = 0, to the
+  /// request's, 1) and "heading_" first on the stages after it when it did not plan (planAscent)
   std::string name;
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -389,71 +390,54 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
   return farFromFeasible(coarse) || !fromGround(c);
 }
 
-/// Wind continuation (a homotopy in the wind), for two requests whose start Ipopt cannot make
-/// feasible in the requested wind:
-/// - from the ground, when the guidance law's guess fails the coarse solve: the guess of a climb
-///   through a jet stream stronger than the airship drifts far downwind, out of the airspace. The
-///   continuation starts in calm air (`from` = calm, `warm` empty: the guess flown in calm air,
-///   where it is good);
-/// - a replan warm-started from a plan made in another wind (a new wind estimate: `from` is the
-///   plan's wind, `warm` the plan's remainder): the old plan is a near-solution in its own wind.
-/// The coarse problem is solved in `from` first (from the ground, once more with the limited-memory
-/// Hessian if that is no good start), then in the blend (1 - lambda) from + lambda wind
-/// towards lambda = 1 (first step: half of it from the ground, all of it for a replan, which is the
-/// direct replan in the new wind), each solve from the last one's point and multipliers; a step
-/// that fails is halved (from the ground only: a replan's continuation that fails its one step
-/// fails, since in the closed loop's replans a halved step never led to a plan, 0 of 119, and
-/// cost 1-5 s each time; the replan is then made from the guess), one that succeeds doubled. A
-/// step close enough to the last solution converges in a few dozen Newton iterations without
-/// Ipopt's restoration phase; one that needs more than kContinuationRestoration restoration
-/// iterations in a row, kContinuationIterations in all or StageTimeLimits::continuation_step_s is too long
-/// (a restoration iteration on the path rows costs ten normal ones). At most kContinuationSolves solves, steps no
-/// smaller than kContinuationMinStep, StageTimeLimits::continuation_s after the first. The grid is the coarse one on
-/// the start's t_f. Returns the coarse phase solved in the requested wind, or nothing with `reached` the largest lambda
-/// solved (-1: not even `from`).
+/// A homotopy from a problem Ipopt can solve (lambda = 0) to the request's (lambda = 1): `at(lambda)`
+/// is the problem at lambda (the optimizer and the scenario; `c`'s own at 1). The coarse problem
+/// at 0 is solved first from `first` (with `retry_first`, once more with the limited-memory Hessian
+/// if that is no good start), then towards lambda = 1 from `first_step` on, each solve from the
+/// last one's point and multipliers; a step that fails is halved down to `min_step`, one that
+/// succeeds doubled. A step close enough to the last solution converges in a few dozen Newton
+/// iterations without Ipopt's restoration phase; one that needs more than
+/// kContinuationRestoration restoration iterations in a row, kContinuationIterations in all or
+/// StageTimeLimits::continuation_step_s is too long (a restoration iteration on the path rows
+/// costs ten normal ones). At most kContinuationSolves solves, StageTimeLimits::continuation_s
+/// after the first. The grid is the coarse one on the start's t_f; the stages are named `prefix`
+/// and lambda. Returns the coarse phase solved at lambda = 1, or nothing with `reached` the largest
+/// lambda solved (-1: not even 0).
 constexpr int kContinuationSolves = 16;
 constexpr double kContinuationMinStep = 1.0 / 32.0;
 constexpr double kContinuationFirstStep = 0.5, kReplanFirstStep = 1.0;
 constexpr int kContinuationIterations = 150, kContinuationRestoration = 10;
 struct Continuation {
-  std::optional<PhaseResult> solved;  ///< the coarse phase in the requested wind
-  double reached = -1.0;              ///< the largest lambda solved (-1: not even `from`)
+  std::optional<PhaseResult> solved;  ///< the coarse phase of the request (lambda = 1)
+  double reached = -1.0;              ///< the largest lambda solved (-1: not even 0)
   /// A solve ended by the plan's deadline or a cancellation (kConverged: none was).
   SolverStatus stopped = SolverStatus::kConverged;
   std::optional<PhaseResult> last;  ///< the last solve, whatever its outcome (for the report)
+  /// What the phases' transcriptions reference (the blended models): alive as long as they are.
+  std::shared_ptr<const void> keep_alive;
 };
-Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const WindModelPtr& from,
-                              const std::optional<WarmStart>& warm) {
+/// The problem at one lambda of a homotopy: the optimizer and the scenario.
+struct HomotopyPoint {
+  const AirshipDynamics& optimizer;
+  const Scenario& scenario;
+};
+Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& first,
+                          const std::function<HomotopyPoint(double)>& at, const std::string& prefix, bool retry_first,
+                          double first_step, double min_step) {
   Continuation out;
-  const WindModelPtr to = c.optimizer.environment().wind;
-  std::deque<AirshipDynamics> models;  // outlive the transcriptions that reference them
-  const auto blended = [&](double lambda) -> const AirshipDynamics& {
-    if (lambda >= 1.0) return c.optimizer;
-    models.push_back(c.optimizer.withWind(std::make_shared<BlendedWind>(from, to, lambda)));
-    return models.back();
-  };
-  WarmStart first;
-  if (warm) {
-    first = *warm;
-  } else {
-    const InitialGuess calm_guess = guidanceGuess(blended(0.0), c.scenario);
-    first = startFrom(calm_guess.controls, calm_guess.flown);
-  }
   const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, first.controls.endTime(), spi));
   const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
-    PlanContext at{c.model, blended(lambda), c.scenario, c.options, c.start, c.result};
+    const HomotopyPoint p = at(lambda);
+    PlanContext ctx{c.model, p.optimizer, p.scenario, c.options, c.start, c.result};
     std::ostringstream name;
-    name << "wind_" << lambda;
-    // The first solve has the coarse solve's limits; the steps are the continuation's. From the
-    // ground the first is retried with the limited-memory Hessian, as the coarse solve in calm air
-    // is (planOnce): it is the same solve as a calm-air request's (measured: `sweep --seed 3`'s
-    // station_jet_0, whose calm-air twin plans only so); the steps have the exact Hessian.
+    name << prefix << lambda;
+    // The first solve has the coarse solve's limits; the steps are the continuation's.
     StageLimits limits = earlier ? StageLimits{kContinuationIterations, kContinuationRestoration,
                                                c.options.stage_time_limits.continuation_step_s, true, true}
                                  : StageLimits{kMaxStageIterations, kCoarseRestoration,
                                                c.options.stage_time_limits.coarse_s, false, true};
-    limits.limited_memory_retry = !earlier && !warm;
-    return solvePhase(at, solver, name.str(), steps_per_interval, start, earlier, limits);
+    limits.limited_memory_retry = !earlier && retry_first;
+    return solvePhase(ctx, solver, name.str(), steps_per_interval, start, earlier, limits);
   };
   const auto interrupted = [&](const PhaseResult& p) {
     const SolverStatus s = p.solver.status;
@@ -466,16 +450,14 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
   if (interrupted(last)) return out.last = std::move(last), std::move(out);
   if (!goodStart(last)) return out.last = std::move(last), std::move(out);
   out.reached = 0.0;
-  double step = warm ? kReplanFirstStep : kContinuationFirstStep;
-  const double min_step = warm ? kReplanFirstStep : kContinuationMinStep;
+  double step = first_step;
   const auto t0 = Clock::now();
   for (int solves = 1; solves < kContinuationSolves && step >= min_step &&
                        secondsSince(t0) < c.options.stage_time_limits.continuation_s * c.limitScale();
        ++solves) {
     const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
-    PhaseResult next =
-        solveAt(lambda, startFrom(n.schedule(last.solver.z), n.trajectory(last.solver.z)), &last);
+    PhaseResult next = solveAt(lambda, startFrom(n.schedule(last.solver.z), n.trajectory(last.solver.z)), &last);
     if (interrupted(next)) return out.last = std::move(next), std::move(out);
     if (!goodStart(next)) {
       step = 0.5 * (lambda - out.reached);
@@ -488,6 +470,62 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
   }
   out.last = std::move(last);
   return out;
+}
+
+/// Wind continuation (a homotopy in the wind: the blend (1 - lambda) from + lambda wind), for two
+/// requests whose start Ipopt cannot make feasible in the requested wind:
+/// - from the ground, when the guidance law's guess fails the coarse solve: the guess of a climb
+///   through a jet stream stronger than the airship drifts far downwind, out of the airspace. The
+///   continuation starts in calm air (`from` = calm, `warm` empty: the guess flown in calm air,
+///   where it is good), its first solve retried with the limited-memory Hessian as the coarse
+///   solve in calm air is (planOnce: it is the same solve as a calm-air request's; measured:
+///   `sweep --seed 3`'s station_jet_0, whose calm-air twin plans only so), its first step half of
+///   the wind;
+/// - a replan warm-started from a plan made in another wind (a new wind estimate: `from` is the
+///   plan's wind, `warm` the plan's remainder): the old plan is a near-solution in its own wind.
+///   Its one step is the whole wind (the direct replan in the new wind), never halved: in the
+///   closed loop's replans a halved step never led to a plan (0 of 119) and cost 1-5 s each time;
+///   the replan is then made from the guess.
+Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const WindModelPtr& from,
+                              const std::optional<WarmStart>& warm) {
+  const WindModelPtr to = c.optimizer.environment().wind;
+  // The blended models outlive the transcriptions that reference them (the result's phases).
+  const auto models = std::make_shared<std::deque<AirshipDynamics>>();
+  const auto blended = [&](double lambda) -> const AirshipDynamics& {
+    if (lambda >= 1.0) return c.optimizer;
+    models->push_back(c.optimizer.withWind(std::make_shared<BlendedWind>(from, to, lambda)));
+    return models->back();
+  };
+  WarmStart first;
+  if (warm) {
+    first = *warm;
+  } else {
+    const InitialGuess calm_guess = guidanceGuess(blended(0.0), c.scenario);
+    first = startFrom(calm_guess.controls, calm_guess.flown);
+  }
+  Continuation out = continuation(
+      c, solver, spi, first,
+      [&](double lambda) {
+        return HomotopyPoint{blended(lambda), c.scenario};
+      },
+      "wind_", !warm, warm ? kReplanFirstStep : kContinuationFirstStep, warm ? kReplanFirstStep : kContinuationMinStep);
+  out.keep_alive = models;
+  return out;
+}
+
+/// Heading continuation (a homotopy in the arrival heading: from `from_rad` at lambda = 0 to the
+/// request's at 1, the shorter way round), from `first`, a plan of the request arriving at
+/// `from_rad` (planAscent: into the wind at the station).
+Continuation headingContinuation(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& first, double from_rad) {
+  const double turn = wrapToPi(c.scenario.boundary.target_heading_rad - from_rad);
+  std::deque<Scenario> scenarios;  // the scenarios of the steps (the transcriptions copy theirs)
+  const auto at = [&](double lambda) {
+    if (lambda >= 1.0) return HomotopyPoint{c.optimizer, c.scenario};
+    scenarios.push_back(c.scenario);
+    scenarios.back().boundary.target_heading_rad = wrapToTwoPi(from_rad + lambda * turn);
+    return HomotopyPoint{c.optimizer, scenarios.back()};
+  };
+  return continuation(c, solver, spi, first, at, "heading_", false, kContinuationFirstStep, kContinuationMinStep);
 }
 
 /// The wind (of the optimization model) a warm start was planned in, when it differs from the
@@ -763,9 +801,12 @@ struct PlanTrace {
 };
 
 /// One plan. From `guess` when given (a cold start other than the guidance law's: upwindGuesses), with
-/// no wind continuation (its calm-air start would be the same as the guidance law's plan had).
+/// no wind continuation (its calm-air start would be the same as the guidance law's plan had). From
+/// `arriving` when given (Ipopt only), a verified plan of the same request but for its arrival
+/// heading: the heading continuation carries it to the request's (planAscent).
 PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
-                    const InitialGuess* guess = nullptr, PlanTrace* trace = nullptr) {
+                    const InitialGuess* guess = nullptr, PlanTrace* trace = nullptr,
+                    const PlanResult* arriving = nullptr) {
   const auto t0 = Clock::now();
   PlanResult res;
   res.scenario = scenario;
@@ -801,19 +842,51 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     if (o.warm_start) {
       start = *o.warm_start;
       alignHeading(start, scenario.boundary.initial(kHeading));
+    } else if (arriving) {
+      start = startFrom(arriving->schedule, arriving->trajectory);
+      start.multipliers = arriving->multipliers;
     } else {
       const InitialGuess g = guess ? *guess : guidanceGuess(optimizer, scenario);
       start = startFrom(g.controls, g.flown);
       guess_arrived = g.arrived;
     }
-    const bool continuation = !guess && continuationApplies(c);
+    const bool continuation = !guess && !arriving && continuationApplies(c);
     const int spi = stepsPerInterval(o);
     // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
     // iteration a fraction of the cost, and multipliers to start the requested grid with), then
     // the requested grid. A warm start (a replan) goes to the requested grid directly, or, when its
     // plan was made in another wind, through a wind continuation on the coarse grid.
     std::optional<PhaseResult> coarse;
-    if (o.backend == SolverBackend::kIpopt && !o.warm_start) {
+    if (o.backend == SolverBackend::kIpopt && arriving && !o.warm_start) {
+      // The other heading's plan solved again on the coarse grid, then its arrival heading turned
+      // to the request's (headingContinuation); the requested grid starts from where it ends.
+      PlanOptions coarse_options = o;
+      coarse_options.nodes = coarseNodes(o, start.controls.endTime(), spi);
+      PlanContext cc{model, optimizer, scenario, coarse_options, t0, res};
+      const double from_heading = arriving->scenario.boundary.target_heading_rad;
+      Continuation cont = headingContinuation(cc, *solver, spi, start, from_heading);
+      if (cont.stopped != SolverStatus::kConverged) {
+        res.solver_status = cont.stopped;
+        return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) + " in the heading continuation");
+      }
+      if (!cont.solved) {
+        res.solver_status = cont.last ? cont.last->solver.status : SolverStatus::kNumericalFailure;
+        std::ostringstream msg;
+        msg << "the plan arriving at " << rad2deg(from_heading) << " deg did not carry over to the requested heading: ";
+        if (cont.reached < 0.0)
+          msg << "it could not be solved again on the coarse grid";
+        else
+          msg << "turned " << static_cast<int>(100.0 * cont.reached) << " % of the way";
+        if (cont.last) {
+          msg << " (last step " << toString(cont.last->solver.status) << ", " << cont.last->solver.detail << ")";
+          recordPlan(c, *cont.last->nlp, cont.last->solver.z, std::numeric_limits<double>::infinity());
+        }
+        return finish(PlanStatus::kNotConverged, msg.str());
+      }
+      coarse = std::move(cont.solved);
+      const MultipleShooting& nc = *coarse->nlp;
+      start = startFrom(nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z));
+    } else if (o.backend == SolverBackend::kIpopt && !o.warm_start) {
       // A coarse solve ended by the plan's deadline or a cancellation ends the plan.
       const auto stoppedPlan = [&](const PhaseResult& p) {
         const SolverStatus st = p.solver.status;
@@ -1022,27 +1095,44 @@ bool failedInTime(const PlanResult& r, const PlanOptions& opt, bool timeout_too)
 }
 }  // namespace
 
-PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
-  PlanTrace trace;
-  PlanResult r = planOnce(model, scenario, opt, nullptr, &trace);
-  // A warm start that led nowhere (an old plan in a wind that has changed, from a state far off
-  // it) is no reason to fail: the cold start from the guidance law gets the time that is left.
-  if (opt.warm_start && failedInTime(r, opt, true)) {
-    PlanOptions cold = opt;
-    cold.warm_start.reset();
-    cold.max_time_s = opt.max_time_s - r.solve_time_s;
-    trace = PlanTrace{};
-    r = after(r, planOnce(model, scenario, cold, nullptr, &trace), "warm_",
-              "from the guess after the warm start failed");
+/// The heading into the wind at the station (rad, in [0, 2 pi)), where the wind there is at least
+/// kIntoWindMinMps and the request's arrival heading more than kIntoWindMinTurnDeg from it; else
+/// nothing.
+constexpr double kIntoWindMinMps = 1.0, kIntoWindMinTurnDeg = 1.0;
+std::optional<double> intoWindHeading(const AirshipDynamics& model, const Scenario& scenario) {
+  if (!model.environment().wind) return std::nullopt;
+  const WindSample w = model.environment().wind->at(scenario.boundary.target_altitude_m);
+  if (std::hypot(w.east_mps, w.north_mps) < kIntoWindMinMps) return std::nullopt;
+  const double heading = wrapToTwoPi(std::atan2(-w.east_mps, -w.north_mps));
+  if (std::abs(wrapToPi(scenario.boundary.target_heading_rad - heading)) <= deg2rad(kIntoWindMinTurnDeg))
+    return std::nullopt;
+  return heading;
+}
+
+/// `f`, a plan that failed after `r` failed, appended to `r` (which stays the plan returned): its
+/// stages with `prefix`, its iterations, evaluations and time, its status and the start of its
+/// message after `what`; a cancellation ends the plan, so it makes `r` CANCELLED.
+void appendFailed(PlanResult& r, const PlanResult& f, const std::string& prefix, const std::string& what) {
+  for (StageReport st : f.stages) r.stages.push_back((st.name = prefix + st.name, st));
+  r.iterations += f.iterations;
+  r.evaluations += f.evaluations;
+  r.solve_time_s += f.solve_time_s;
+  constexpr std::size_t kReasonChars = 200;  // of the later plan's message, in the first's
+  r.message += "; " + what + ": " + std::string(toString(f.status)) + " (" + f.message.substr(0, kReasonChars) +
+               (f.message.size() > kReasonChars ? "...)" : ")");
+  if (f.status == PlanStatus::kCancelled) {
+    r.status = PlanStatus::kCancelled;
+    r.solver_status = f.solver_status;
   }
-  // A cold start from the ground that failed where the guidance law's climb drifts with a jet
-  // stronger than the airship out of the airspace: again from each upwind guess, best first, in
-  // the time left. The stages of one that fails too follow the first plan's with an `upwind_`
-  // prefix (the first plan is returned); when one plans, the stages before it come first with a
-  // `direct_` prefix. Not when the wind continuation could not plan even in calm air: there the
-  // request's own bounds are what the solver cannot meet, not the jet's drift (an eastern bound
-  // of 5 km: it fails in seconds, docs/BENCHMARKS.md "Failing fast").
-  if (!failedInTime(r, opt, false) || !fromGroundRequest(scenario) || trace.calm_air_failed) return r;
+}
+
+/// `r`, a cold plan from the ground that failed where the guidance law's climb drifts with a jet
+/// stronger than the airship out of the airspace, planned again from each upwind guess, best first,
+/// in the time left. The stages of one that fails too follow the first plan's with an `upwind_`
+/// prefix (the first plan is returned); when one plans, the stages before it come first with a
+/// `direct_` prefix.
+PlanResult withUpwindGuesses(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                             PlanResult r) {
   const std::size_t direct_stages = r.stages.size();
   const auto t_guess = Clock::now();
   const std::vector<InitialGuess> upwind = upwindGuesses(model.forOptimization(), scenario);
@@ -1057,20 +1147,88 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
       for (std::size_t k = 0; k < direct_stages; ++k) r.stages[k].name = "direct_" + r.stages[k].name;
       return after(r, std::move(u), "", "from an upwind guess after the guidance law's failed");
     }
-    for (StageReport st : u.stages) r.stages.push_back((st.name = "upwind_" + st.name, st));
-    r.iterations += u.iterations;
-    r.evaluations += u.evaluations;
-    r.solve_time_s += u.solve_time_s;
-    constexpr std::size_t kReasonChars = 200;  // of the upwind plan's message, in the first's
-    r.message += "; from an upwind guess too: " + std::string(toString(u.status)) + " (" +
-                 u.message.substr(0, kReasonChars) + (u.message.size() > kReasonChars ? "...)" : ")");
-    if (u.status == PlanStatus::kCancelled) {  // a cancellation ends the plan
-      r.status = PlanStatus::kCancelled;
-      r.solver_status = u.solver_status;
-      return r;
-    }
+    appendFailed(r, u, "upwind_", "from an upwind guess too");
+    if (u.status == PlanStatus::kCancelled) return r;
   }
   return r;
+}
+
+/// `r`, a cold plan from the ground that failed from the guidance law's and the upwind guesses,
+/// with a wind at the station (intoWindHeading), planned again arriving into that wind (from the
+/// guidance law's guess, then the upwind guesses), and that plan's arrival heading continued to the
+/// request's (headingContinuation), in the time left. The guidance law's spiral ends into the
+/// wind best: measured, of the 17 jet-stream requests of three sweeps that failed from both
+/// guesses, 12 planned arriving into the wind. The arriving plan may be one the verifier did not
+/// pass (a converged solve whose replay misses): it is only a start. Its stages follow `r`'s with
+/// an `into_wind_` prefix, the continuation's are `heading_<lambda>`; the stages after it keep
+/// their names when it plans (the ones before prefixed `direct_` as after an upwind plan), else
+/// take a `heading_` prefix and `r` is returned.
+PlanResult fromIntoWindArrival(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                               PlanResult r) {
+  const std::optional<double> into_wind = intoWindHeading(model, scenario);
+  if (!into_wind) return r;
+  Scenario arrival = scenario;
+  arrival.boundary.target_heading_rad = *into_wind;
+  PlanOptions cold = opt;
+  cold.warm_start.reset();
+  cold.max_time_s = opt.max_time_s - r.solve_time_s;
+  PlanTrace trace;
+  PlanResult a = planOnce(model, arrival, cold, nullptr, &trace);
+  if (failedInTime(a, cold, false) && !trace.calm_air_failed) a = withUpwindGuesses(model, arrival, cold, std::move(a));
+  if (!a.success && a.status != PlanStatus::kVerificationFailed) {
+    appendFailed(r, a, "into_wind_", "arriving into the wind");
+    return r;
+  }
+  cold.max_time_s -= a.solve_time_s;
+  const bool time_left = cold.max_time_s > 1.0;
+  PlanResult h = time_left ? planOnce(model, scenario, cold, nullptr, nullptr, &a) : PlanResult{};
+  if (!h.success) {
+    appendFailed(r, a, "into_wind_", "arriving into the wind");
+    if (!time_left) return r;
+    for (StageReport& st : h.stages)
+      if (st.name.rfind("heading_", 0) != 0) st.name = "heading_" + st.name;
+    appendFailed(r, h, "", "its arrival heading continued to the request's");
+    return r;
+  }
+  const std::size_t direct = r.stages.size();
+  for (std::size_t k = 0; k < direct; ++k)
+    if (r.stages[k].name.rfind("upwind_", 0) != 0) r.stages[k].name = "direct_" + r.stages[k].name;
+  for (StageReport st : a.stages) r.stages.push_back((st.name = "into_wind_" + st.name, st));
+  r.stages.insert(r.stages.end(), h.stages.begin(), h.stages.end());
+  h.stages = std::move(r.stages);
+  h.iterations += r.iterations + a.iterations;
+  h.evaluations += r.evaluations + a.evaluations;
+  h.solve_time_s += r.solve_time_s + a.solve_time_s;
+  std::ostringstream why;
+  why << "from a plan arriving into the wind (" << std::fixed << std::setprecision(1) << rad2deg(*into_wind)
+      << " deg), its arrival heading continued to the request's, after the guidance law's failed ("
+      << toString(r.status) << "): ";
+  h.message = why.str() + h.message;
+  return h;
+}
+
+PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+  PlanTrace trace;
+  PlanResult r = planOnce(model, scenario, opt, nullptr, &trace);
+  // A warm start that led nowhere (an old plan in a wind that has changed, from a state far off
+  // it) is no reason to fail: the cold start from the guidance law gets the time that is left.
+  if (opt.warm_start && failedInTime(r, opt, true)) {
+    PlanOptions cold = opt;
+    cold.warm_start.reset();
+    cold.max_time_s = opt.max_time_s - r.solve_time_s;
+    trace = PlanTrace{};
+    r = after(r, planOnce(model, scenario, cold, nullptr, &trace), "warm_",
+              "from the guess after the warm start failed");
+  }
+  // A cold start from the ground that failed: again from each upwind guess (withUpwindGuesses),
+  // then from a plan arriving into the wind (fromIntoWindArrival). Not when the wind continuation
+  // could not plan even in calm air: there the request's own bounds are what the solver cannot
+  // meet, not the jet's drift (an eastern bound of 5 km: it fails in seconds, docs/BENCHMARKS.md
+  // "Failing fast").
+  if (!failedInTime(r, opt, false) || !fromGroundRequest(scenario) || trace.calm_air_failed) return r;
+  r = withUpwindGuesses(model, scenario, opt, std::move(r));
+  if (!failedInTime(r, opt, false)) return r;
+  return fromIntoWindArrival(model, scenario, opt, std::move(r));
 }
 
 std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from, bool keep_mesh) {
