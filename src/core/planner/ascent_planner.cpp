@@ -802,8 +802,8 @@ struct PlanTrace {
 
 /// One plan. From `guess` when given (a cold start other than the guidance law's: upwindGuesses), with
 /// no wind continuation (its calm-air start would be the same as the guidance law's plan had). From
-/// `arriving` when given (Ipopt only), a verified plan of the same request but for its arrival
-/// heading: the heading continuation carries it to the request's (planAscent).
+/// `arriving` when given (Ipopt only), a converged plan (verified or not) of the same request but
+/// for its arrival heading: the heading continuation carries it to the request's (planAscent).
 PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
                     const InitialGuess* guess = nullptr, PlanTrace* trace = nullptr,
                     const PlanResult* arriving = nullptr) {
@@ -872,7 +872,8 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       if (!cont.solved) {
         res.solver_status = cont.last ? cont.last->solver.status : SolverStatus::kNumericalFailure;
         std::ostringstream msg;
-        msg << "the plan arriving at " << rad2deg(from_heading) << " deg did not carry over to the requested heading: ";
+        msg << "the plan arriving at " << std::round(10.0 * rad2deg(from_heading)) / 10.0
+            << " deg did not carry over to the requested heading: ";
         if (cont.reached < 0.0)
           msg << "it could not be solved again on the coarse grid";
         else
