@@ -1158,8 +1158,9 @@ PlanResult withUpwindGuesses(const AirshipDynamics& model, const Scenario& scena
 /// with a wind at the station (intoWindHeading), planned again arriving into that wind (from the
 /// guidance law's guess, then the upwind guesses), and that plan's arrival heading continued to the
 /// request's (headingContinuation), in the time left. The guidance law's spiral ends into the
-/// wind best: measured, of the 17 jet-stream requests of three sweeps that failed from both
-/// guesses, 12 planned arriving into the wind. The arriving plan may be one the verifier did not
+/// wind best: of the 17 jet-stream requests of three sweeps that failed from both guesses, 12
+/// planned arriving due west, and 11 plan so (docs/BENCHMARKS.md "Arriving into the wind"). The
+/// arriving plan may be one the verifier did not
 /// pass (a converged solve whose replay misses): it is only a start. Its stages follow `r`'s with
 /// an `into_wind_` prefix, the continuation's are `heading_<lambda>`; the stages after it keep
 /// their names when it plans (the ones before prefixed `direct_` as after an upwind plan), else
