@@ -852,6 +852,30 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
     }
     const bool continuation = !guess && !arriving && continuationApplies(c);
     const int spi = stepsPerInterval(o);
+    // The end of a plan whose continuation from a start (a plan for another heading, a previous
+    // plan in another wind) did not reach the request's problem: the continuation's stop (a
+    // cancellation, the plan's deadline) `in` its stage, or NOT_CONVERGED with why: `failed`, then
+    // `not_even` when not even lambda = 0 solved, else the percentage reached between `reached`
+    // and `of_the_way`; its last solve is recorded for the report.
+    const auto continuationFailed = [&](const Continuation& cont, const std::string& in, const std::string& failed,
+                                        const char* not_even, const char* reached, const char* of_the_way) {
+      if (cont.stopped != SolverStatus::kConverged) {
+        res.solver_status = cont.stopped;
+        return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) + " in the " + in);
+      }
+      res.solver_status = cont.last ? cont.last->solver.status : SolverStatus::kNumericalFailure;
+      std::ostringstream msg;
+      msg << failed;
+      if (cont.reached < 0.0)
+        msg << not_even;
+      else
+        msg << reached << static_cast<int>(100.0 * cont.reached) << of_the_way;
+      if (cont.last) {
+        msg << " (last step " << toString(cont.last->solver.status) << ", " << cont.last->solver.detail << ")";
+        recordPlan(c, *cont.last->nlp, cont.last->solver.z, std::numeric_limits<double>::infinity());
+      }
+      return finish(PlanStatus::kNotConverged, msg.str());
+    };
     // Ipopt first converges on a coarser grid (coarseStepsPerInterval) from the guess (each
     // iteration a fraction of the cost, and multipliers to start the requested grid with), then
     // the requested grid. A warm start (a replan) goes to the requested grid directly, or, when its
@@ -865,24 +889,12 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       PlanContext cc{model, optimizer, scenario, coarse_options, t0, res};
       const double from_heading = arriving->scenario.boundary.target_heading_rad;
       Continuation cont = headingContinuation(cc, *solver, spi, start, from_heading);
-      if (cont.stopped != SolverStatus::kConverged) {
-        res.solver_status = cont.stopped;
-        return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) + " in the heading continuation");
-      }
-      if (!cont.solved) {
-        res.solver_status = cont.last ? cont.last->solver.status : SolverStatus::kNumericalFailure;
-        std::ostringstream msg;
-        msg << "the plan arriving at " << std::round(10.0 * rad2deg(from_heading)) / 10.0
-            << " deg did not carry over to the requested heading: ";
-        if (cont.reached < 0.0)
-          msg << "it could not be solved again on the coarse grid";
-        else
-          msg << "turned " << static_cast<int>(100.0 * cont.reached) << " % of the way";
-        if (cont.last) {
-          msg << " (last step " << toString(cont.last->solver.status) << ", " << cont.last->solver.detail << ")";
-          recordPlan(c, *cont.last->nlp, cont.last->solver.z, std::numeric_limits<double>::infinity());
-        }
-        return finish(PlanStatus::kNotConverged, msg.str());
+      if (cont.stopped != SolverStatus::kConverged || !cont.solved) {
+        std::ostringstream failed;
+        failed << "the plan arriving at " << std::round(10.0 * rad2deg(from_heading)) / 10.0
+               << " deg did not carry over to the requested heading: ";
+        return continuationFailed(cont, "heading continuation", failed.str(),
+                                  "it could not be solved again on the coarse grid", "turned ", " % of the way");
       }
       coarse = std::move(cont.solved);
       const MultipleShooting& nc = *coarse->nlp;
@@ -987,25 +999,11 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       // near-solution in that wind, and the continuation carries it to the request's.
       if (const WindModelPtr old_wind = changedWarmWind(c)) {
         Continuation cont = windContinuation(c, *solver, spi, old_wind, start);
-        if (cont.stopped != SolverStatus::kConverged) {
-          res.solver_status = cont.stopped;
-          return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) +
-                                                    " in the wind continuation from the previous plan's wind");
-        }
-        if (!cont.solved) {
-          res.solver_status = cont.last ? cont.last->solver.status : SolverStatus::kNumericalFailure;
-          std::ostringstream msg;
-          msg << "the previous plan did not carry over to the new wind: ";
-          if (cont.reached < 0.0)
-            msg << "its remainder could not be solved again from the new state in its own wind";
-          else
-            msg << "continued " << static_cast<int>(100.0 * cont.reached) << " % of the way from its wind";
-          if (cont.last) {
-            msg << " (last step " << toString(cont.last->solver.status) << ", " << cont.last->solver.detail << ")";
-            recordPlan(c, *cont.last->nlp, cont.last->solver.z, std::numeric_limits<double>::infinity());
-          }
-          return finish(PlanStatus::kNotConverged, msg.str());
-        }
+        if (cont.stopped != SolverStatus::kConverged || !cont.solved)
+          return continuationFailed(cont, "wind continuation from the previous plan's wind",
+                                    "the previous plan did not carry over to the new wind: ",
+                                    "its remainder could not be solved again from the new state in its own wind",
+                                    "continued ", " % of the way from its wind");
         coarse = std::move(cont.solved);
         const MultipleShooting& nc = *coarse->nlp;
         start = startFrom(nc.schedule(coarse->solver.z), nc.trajectory(coarse->solver.z));
