@@ -802,8 +802,9 @@ struct PlanTrace {
 
 /// One plan. From `guess` when given (a cold start other than the guidance law's: upwindGuesses), with
 /// no wind continuation (its calm-air start would be the same as the guidance law's plan had). From
-/// `arriving` when given (Ipopt only), a converged plan (verified or not) of the same request but
-/// for its arrival heading: the heading continuation carries it to the request's (planAscent).
+/// `arriving` when given, a converged plan (verified or not) of the same request but for its arrival
+/// heading (planAscent): Ipopt's heading continuation carries it to the request's; SLSQP, which has
+/// no coarse stage, starts its one solve from it.
 PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
                     const InitialGuess* guess = nullptr, PlanTrace* trace = nullptr,
                     const PlanResult* arriving = nullptr) {
