@@ -1109,14 +1109,19 @@ std::optional<double> intoWindHeading(const AirshipDynamics& model, const Scenar
   return heading;
 }
 
-/// `f`, a plan that failed after `r` failed, appended to `r` (which stays the plan returned): its
-/// stages with `prefix`, its iterations, evaluations and time, its status and the start of its
-/// message after `what`; a cancellation ends the plan, so it makes `r` CANCELLED.
-void appendFailed(PlanResult& r, const PlanResult& f, const std::string& prefix, const std::string& what) {
+/// `f`'s stages (with `prefix`), iterations, evaluations and time appended to `r`'s.
+void appendStages(PlanResult& r, const PlanResult& f, const std::string& prefix) {
   for (StageReport st : f.stages) r.stages.push_back((st.name = prefix + st.name, st));
   r.iterations += f.iterations;
   r.evaluations += f.evaluations;
   r.solve_time_s += f.solve_time_s;
+}
+
+/// `f`, a plan that failed after `r` failed, appended to `r` (which stays the plan returned): its
+/// stages (appendStages), its status and the start of its message after `what`; a cancellation
+/// ends the plan, so it makes `r` CANCELLED.
+void appendFailed(PlanResult& r, const PlanResult& f, const std::string& prefix, const std::string& what) {
+  appendStages(r, f, prefix);
   constexpr std::size_t kReasonChars = 200;  // of the later plan's message, in the first's
   r.message += "; " + what + ": " + std::string(toString(f.status)) + " (" + f.message.substr(0, kReasonChars) +
                (f.message.size() > kReasonChars ? "...)" : ")");
@@ -1176,36 +1181,26 @@ PlanResult fromIntoWindArrival(const AirshipDynamics& model, const Scenario& sce
   PlanTrace trace;
   PlanResult a = planOnce(model, arrival, cold, nullptr, &trace);
   if (failedInTime(a, cold, false) && !trace.calm_air_failed) a = withUpwindGuesses(model, arrival, cold, std::move(a));
-  if (!a.success && a.status != PlanStatus::kVerificationFailed) {
-    appendFailed(r, a, "into_wind_", "arriving into the wind");
-    return r;
-  }
   cold.max_time_s -= a.solve_time_s;
-  const bool time_left = cold.max_time_s > 1.0;
-  PlanResult h = time_left ? planOnce(model, scenario, cold, nullptr, nullptr, &a) : PlanResult{};
-  if (!h.success) {
-    appendFailed(r, a, "into_wind_", "arriving into the wind");
-    if (!time_left) return r;
-    for (StageReport& st : h.stages)
-      if (st.name.rfind("heading_", 0) != 0) st.name = "heading_" + st.name;
-    appendFailed(r, h, "", "its arrival heading continued to the request's");
-    return r;
+  std::optional<PlanResult> h;
+  if ((a.success || a.status == PlanStatus::kVerificationFailed) && cold.max_time_s > 1.0)
+    h = planOnce(model, scenario, cold, nullptr, nullptr, &a);
+  if (h && h->success) {
+    for (StageReport& st : r.stages)
+      if (st.name.rfind("upwind_", 0) != 0) st.name = "direct_" + st.name;
+    appendStages(r, a, "into_wind_");
+    std::ostringstream why;
+    why << "from a plan arriving into the wind (" << std::fixed << std::setprecision(1) << rad2deg(*into_wind)
+        << " deg), its arrival heading continued to the request's, after the guidance law's failed";
+    return after(r, std::move(*h), "", why.str());
   }
-  const std::size_t direct = r.stages.size();
-  for (std::size_t k = 0; k < direct; ++k)
-    if (r.stages[k].name.rfind("upwind_", 0) != 0) r.stages[k].name = "direct_" + r.stages[k].name;
-  for (StageReport st : a.stages) r.stages.push_back((st.name = "into_wind_" + st.name, st));
-  r.stages.insert(r.stages.end(), h.stages.begin(), h.stages.end());
-  h.stages = std::move(r.stages);
-  h.iterations += r.iterations + a.iterations;
-  h.evaluations += r.evaluations + a.evaluations;
-  h.solve_time_s += r.solve_time_s + a.solve_time_s;
-  std::ostringstream why;
-  why << "from a plan arriving into the wind (" << std::fixed << std::setprecision(1) << rad2deg(*into_wind)
-      << " deg), its arrival heading continued to the request's, after the guidance law's failed ("
-      << toString(r.status) << "): ";
-  h.message = why.str() + h.message;
-  return h;
+  appendFailed(r, a, "into_wind_", "arriving into the wind");
+  if (h) {
+    for (StageReport& st : h->stages)
+      if (st.name.rfind("heading_", 0) != 0) st.name = "heading_" + st.name;
+    appendFailed(r, *h, "", "its arrival heading continued to the request's");
+  }
+  return r;
 }
 
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
