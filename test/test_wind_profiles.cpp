@@ -390,6 +390,12 @@ TEST(CsvProfile, ImplausibleWindsAndHalfAnAtmosphereAreRejectedWithTheirLine) {
             std::string::npos);
   EXPECT_NE(errorOf([&] { parseCsvProfile(head + "1000,3,-151\n", "c"); }).find("c:3: wind_north_mps"),
             std::string::npos);
+  // An altitude no profile reaches (the fuzzer's 20,002 km): rejected, not smoothed onto 2e4 knots.
+  EXPECT_NE(errorOf([&] {
+              parseCsvProfile(head + "31,0,4\n20002000,5,6\n", "c");
+            }).find("c:4: altitude 2.0002e+07 m is outside +-100000 m"),
+            std::string::npos);
+  EXPECT_THROW(TabulatedWind("t", {0.0, 2.0e7}, {0.0, 0.0}, {0.0, 0.0}, 1000.0), std::invalid_argument);
   EXPECT_NE(errorOf([&] {
               parseCsvProfile("altitude_m,wind_east_mps,wind_north_mps,temperature_k\n0,1,2,288\n", "c");
             }).find("c:1: temperature_k and pressure_pa come together"),

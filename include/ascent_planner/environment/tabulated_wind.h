@@ -15,6 +15,10 @@ namespace ascent_planner {
 /// Largest plausible horizontal wind component, m/s. The strongest jet-stream cores measured reach
 /// about 120 m/s; a larger value is a unit or data error.
 constexpr double kMaxPlausibleWindMps = 150.0;
+/// Largest plausible profile altitude (magnitude), m: radiosondes burst at 30-40 km, and the
+/// stratosphere ends near 50 km. A larger one is a unit or data error (and a profile spanning it
+/// would smooth onto millions of knots).
+constexpr double kMaxPlausibleAltitudeM = 100000.0;
 
 /// What a profile's three arrays are called where it came from (messages name them).
 struct WindProfileFields {

@@ -41,6 +41,11 @@ void validateWindProfile(const std::vector<double>& h, const std::vector<double>
   };
   for (std::size_t i = 0; i < h.size(); ++i) {
     if (!std::isfinite(h[i])) bad(f.altitude, i, "is not finite");
+    if (std::abs(h[i]) > kMaxPlausibleAltitudeM) {
+      std::ostringstream m;
+      m << "= " << h[i] << " m is outside +-" << kMaxPlausibleAltitudeM << " m";
+      bad(f.altitude, i, m.str());
+    }
     if (i > 0 && !(h[i] > h[i - 1])) bad(f.altitude, i, "must exceed the entry before (altitudes strictly increase)");
     wind(f.east, i, e[i]);
     wind(f.north, i, n[i]);

@@ -41,6 +41,8 @@ void plausibleWind(double v, const std::string& source, int line, const std::str
 
 /// Appends a wind level; drops an altitude already seen, rejects a lower one.
 void addLevel(LoadedWindProfile& p, const std::string& source, double h, double east, double north, int line) {
+  if (std::abs(h) > kMaxPlausibleAltitudeM)
+    fail(source, line, "altitude " + str(h) + " m is outside +-" + str(kMaxPlausibleAltitudeM) + " m");
   if (!p.wind.altitude_m.empty()) {
     const double last = p.wind.altitude_m.back();
     if (h == last) {
