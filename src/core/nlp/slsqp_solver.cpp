@@ -49,9 +49,8 @@ struct Context {
       valid = false;
       problem->evaluate(z_cached, need_grad, data);
       valid = true;
-      // NLopt 2.7.1's SLSQP tests its maxtime only at some points of its loop: with a 20 s limit
-      // it ran case 1 for 28 s to convergence, another time it stopped at 20 s. The limit is held
-      // here too, at every new point.
+      // NLopt 2.7.1's SLSQP tests its maxtime only at some points of its loop and can run seconds
+      // past it, so the limit is held here too, at every new point.
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (elapsed > options->max_time_s && !cancelled) {
         timed_out = true;
