@@ -43,6 +43,7 @@ catkin_package(
 # scripts/check_core_is_ros_free, run by scripts/test).
 add_library(ascent_planner_core
   src/core/common/types.cpp
+  src/core/common/thread_cpu_clock.cpp
   src/core/math/angles.cpp
   src/core/math/bicubic_hermite.cpp
   src/core/math/monotone_cubic.cpp

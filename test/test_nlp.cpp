@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "ascent_planner/common/thread_cpu_clock.h"
 #include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/nlp/feasibility_polish.h"
 #include "ascent_planner/nlp/ipopt_solver.h"
@@ -581,6 +582,25 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
     const SolverResult late = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), t);
     EXPECT_EQ(late.status, SolverStatus::kTimeLimit) << toString(b) << ": " << late.detail;
     EXPECT_LT(late.solve_time_s, 1.0) << toString(b);
+    // The CPU-time limit counts the solving thread's work, not its waiting: iterations that sleep
+    // 50 ms each stay inside 20 ms of CPU time, ones that compute 50 ms each do not.
+    SolverOptions waits;
+    waits.max_cpu_time_s = 0.02;
+    waits.on_iteration = t.on_iteration;
+    const SolverResult slept = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), waits);
+    EXPECT_EQ(slept.status, SolverStatus::kConverged) << toString(b) << ": " << slept.detail;
+    EXPECT_GT(slept.solve_time_s, 0.1) << toString(b);
+    EXPECT_LT(slept.solve_cpu_s, 0.02) << toString(b);
+    SolverOptions works = waits;
+    works.on_iteration = [](const IterationInfo&) {
+      const double until = threadCpuSeconds() + 0.05;
+      volatile double x = 0.0;
+      while (threadCpuSeconds() < until) x = x + 1.0;
+      return true;
+    };
+    const SolverResult busy = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), works);
+    EXPECT_EQ(busy.status, SolverStatus::kTimeLimit) << toString(b) << ": " << busy.detail;
+    EXPECT_GE(busy.solve_cpu_s, 0.05) << toString(b);
     if (b == SolverBackend::kIpopt) {  // a dual infeasibility beyond the bound: diverging
       SolverOptions d;
       d.max_dual_infeasibility = 1e-3;

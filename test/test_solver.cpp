@@ -563,7 +563,7 @@ TEST(Planner, TheTimeLimitEndsThePlanInTime) {
   EXPECT_LE(r.solve_time_s, po.max_time_s + 0.5) << r.message;
 }
 
-// The requested grid's solve stopped by its own wall-clock limit (StageTimeLimits::solve_s, here
+// The requested grid's solve stopped by its own limit (StageTimeLimits::solve_s, in CPU time, here
 // 1 ms: the planner's floor of 0.05 s) is a solve that did not converge, never a TIMEOUT of the plan: the
 // message names the limit, and a plan is returned only when the polish makes the stopped point
 // feasible and the verifier passes it, then not first-order optimal.

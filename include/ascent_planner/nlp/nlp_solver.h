@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <memory>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -35,7 +36,7 @@ enum class SolverStatus {
   kConverged,         ///< a local optimum within the tolerances
   kInfeasible,        ///< the backend found the constraints locally infeasible
   kIterationLimit,    ///< stopped at the iteration or evaluation limit
-  kTimeLimit,         ///< stopped at the wall-clock limit
+  kTimeLimit,         ///< stopped at the wall-clock or the CPU-time limit
   kCancelled,         ///< the progress callback asked to stop
   kEvaluationError,   ///< the problem could not be evaluated (e.g. a diverged rollout)
   kNumericalFailure,  ///< the backend failed (line search, restoration, a singular system)
@@ -51,7 +52,10 @@ struct SolverOptions {
   /// Largest violation of a (scaled) constraint bound at an accepted solution.
   double constraint_tolerance = 1e-9;
   int max_iterations = 3000;
-  double max_time_s = 60.0;
+  double max_time_s = 60.0;  ///< wall-clock limit, s
+  /// Limit of the solving thread's CPU time (threadCpuSeconds), s: a budget of work that a loaded
+  /// machine does not shorten, unlike max_time_s. Either limit ends the solve as kTimeLimit.
+  double max_cpu_time_s = std::numeric_limits<double>::infinity();
   /// Ipopt only: successive iterations of its feasibility restoration phase at most (-1: Ipopt's
   /// own limit); more end the solve as a numerical failure. SLSQP has no restoration phase.
   int max_restoration_iterations = -1;
@@ -87,6 +91,7 @@ struct SolverResult {
   int iterations = 0;   ///< major iterations
   int evaluations = 0;  ///< objective evaluations (incl. line search)
   double solve_time_s = 0.0;
+  double solve_cpu_s = 0.0;  ///< the solving thread's CPU time (threadCpuSeconds)
   /// Multipliers of the constraint rows and of the variable bounds (z_l, z_u >= 0), when the
   /// backend returns them (Ipopt does; empty otherwise). Sign: the Lagrangian is
   /// f + lambda^T c - z_l^T (z - l) + z_u^T (z - u).

@@ -36,10 +36,13 @@ struct WarmStart {
   WindModelPtr wind;
 };
 
-/// Wall time of each stage of a plan at most, s, on the default grid (>= 1000 RK4 steps; a finer
-/// grid's limits grow with its steps), measured on the 2-core reference machine of
-/// docs/BENCHMARKS.md. A stage stopped by its own limit is a solve that did not converge: the plan
-/// goes on to its next start or ends NOT_CONVERGED, unlike the plan's own max_time_s (TIMEOUT).
+/// Time of each stage of a plan at most, s, on the default grid (>= 1000 RK4 steps; a finer grid's
+/// limits grow with its steps), measured on the 2-core reference machine of docs/BENCHMARKS.md.
+/// Counted in the planning thread's CPU time (threadCpuSeconds), which on an idle machine is its
+/// wall time; a loaded machine makes a stage take longer by the wall clock but not end sooner,
+/// so the same request gets the same stages (docs/BENCHMARKS.md "Stage limits in CPU time"). A
+/// stage stopped by its own limit is a solve that did not converge: the plan goes on to its next
+/// start or ends NOT_CONVERGED, unlike the plan's own max_time_s, a wall-clock limit (TIMEOUT).
 /// Set from code (PlanOptions::stage_time_limits, e.g. larger ones on a slower computer); not a key
 /// of config/planner.yaml, a node parameter or a command-line flag.
 struct StageTimeLimits {
@@ -81,7 +84,7 @@ struct PlanOptions {
   double max_time_s = 0.0;  ///< `max_solve_time`: wall-clock limit of the whole plan, s
   /// `hessian`: Ipopt uses the Newton Hessian of the Lagrangian (true) or limited-memory BFGS.
   bool exact_hessian = true;
-  /// The stages' own wall-clock limits; larger ones on a slower computer.
+  /// The stages' own limits, in CPU time; larger ones on a slower computer.
   StageTimeLimits stage_time_limits;
   VerificationTolerances tolerances;
   /// A warm start (e.g. the previous plan shifted to the new start when replanning); otherwise

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "ascent_planner/common/thread_cpu_clock.h"
+
 // SCOTCH, the nested-dissection ordering inside MUMPS, draws from one random state per process:
 // unreset, the ordering of a solve (and with it the fill and the pivots of every factorization)
 // depends on the solves the process ran before, so that a replan in the node's third hour did not
@@ -39,6 +41,7 @@ class Adapter final : public Ipopt::TNLP {
   Adapter(NlpProblem& problem, const Eigen::VectorXd& z0, const SolverOptions& options, bool exact_hessian)
       : p_(problem), z0_(z0), opt_(options), exact_(exact_hessian), data_(problem.createData()) {
     start_ = std::chrono::steady_clock::now();
+    cpu_start_ = threadCpuSeconds();
     lo_ = p_.constraintLower();
     hi_ = p_.constraintUpper();
   }
@@ -150,7 +153,7 @@ class Adapter final : public Ipopt::TNLP {
         return false;
       }
     }
-    if (elapsed > opt_.max_time_s) {
+    if (elapsed > opt_.max_time_s || threadCpuSeconds() - cpu_start_ > opt_.max_cpu_time_s) {
       timed_out_ = true;
       return false;
     }
@@ -174,6 +177,7 @@ class Adapter final : public Ipopt::TNLP {
     r.iterations = iterations_;
     r.evaluations = evaluations_;
     r.solve_time_s = secondsSince(start_);
+    r.solve_cpu_s = threadCpuSeconds() - cpu_start_;
     if (!finalized_) {
       r.z = z0_;
       r.status = SolverStatus::kInvalidProblem;
@@ -286,6 +290,7 @@ class Adapter final : public Ipopt::TNLP {
   bool valid_ = false;
   int evaluations_ = 0, iterations_ = 0;
   std::chrono::steady_clock::time_point start_;
+  double cpu_start_ = 0.0;  ///< threadCpuSeconds() at the start
   double diverged_ = 0.0;  ///< the dual infeasibility that stopped a diverging solve (0: none did)
   bool cancelled_ = false, timed_out_ = false, finalized_ = false;
   std::string error_;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "ascent_planner/common/thread_cpu_clock.h"
+
 namespace ascent_planner {
 
 namespace {
@@ -32,9 +34,10 @@ struct Context {
   bool valid = false;
   int iterations = 0, evaluations = 0;
   std::chrono::steady_clock::time_point start;
+  double cpu_start = 0.0;  ///< threadCpuSeconds() at the start
   std::string error;
   bool cancelled = false;
-  bool timed_out = false;  ///< stopped here by options->max_time_s
+  bool timed_out = false;  ///< stopped here by options->max_time_s or max_cpu_time_s
   nlopt_opt opt = nullptr;
   /// The last major iterate (an evaluation with gradients), its objective and violation.
   Eigen::VectorXd z_last;
@@ -50,9 +53,9 @@ struct Context {
       problem->evaluate(z_cached, need_grad, data);
       valid = true;
       // NLopt 2.7.1's SLSQP tests its maxtime only at some points of its loop and can run seconds
-      // past it, so the limit is held here too, at every new point.
+      // past it, so the limit is held here too, at every new point; NLopt has no CPU-time limit.
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (elapsed > options->max_time_s && !cancelled) {
+      if ((elapsed > options->max_time_s || threadCpuSeconds() - cpu_start > options->max_cpu_time_s) && !cancelled) {
         timed_out = true;
         nlopt_force_stop(opt);
       }
@@ -159,6 +162,7 @@ SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   ctx.problem = &problem;
   ctx.options = &options;
   ctx.start = std::chrono::steady_clock::now();
+  ctx.cpu_start = threadCpuSeconds();
   ctx.data = problem.createData();
   ctx.lo = problem.constraintLower();
   ctx.hi = problem.constraintUpper();
@@ -247,6 +251,7 @@ SolverResult SlsqpSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   out.iterations = ctx.iterations;
   out.evaluations = ctx.evaluations;
   out.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - ctx.start).count();
+  out.solve_cpu_s = threadCpuSeconds() - ctx.cpu_start;
   nlopt_destroy(opt);
   return out;
 }

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ascent_planner/common/thread_cpu_clock.h"
 #include "ascent_planner/dynamics/simulation.h"
 #include "ascent_planner/environment/scaled_wind.h"
 #include "ascent_planner/math/angles.h"
@@ -95,7 +96,7 @@ struct PhaseResult {
   std::unique_ptr<MultipleShooting> nlp;
 };
 
-/// The wall-clock limits of the stages (PlanOptions::stage_time_limits) were
+/// The time limits of the stages (PlanOptions::stage_time_limits) were
 /// measured on the default grid, >= 1000 RK4 steps (config/planner.yaml); an iteration costs at
 /// least in proportion to the steps, and so do the limits of a finer grid (PlanContext::limitScale).
 constexpr double kLimitGridSteps = 1000.0;
@@ -112,7 +113,7 @@ struct PlanContext {
   /// Whether a solve that ended with `status` was stopped by the plan's deadline (its time limit
   /// with less than 0.1 s of the plan left) rather than by its stage's own limit.
   bool stoppedByDeadline(SolverStatus status) const { return status == SolverStatus::kTimeLimit && remaining() <= 0.1; }
-  /// The factor of the stages' wall-clock limits: 1 up to kLimitGridSteps, then the steps' ratio.
+  /// The factor of the stages' time limits: 1 up to kLimitGridSteps, then the steps' ratio.
   double limitScale() const { return std::max(1.0, options.min_total_steps / kLimitGridSteps); }
 };
 
@@ -195,6 +196,7 @@ constexpr double kStartOptimalityTolerance = 1e-4, kStartConstraintTolerance = 1
 struct StageLimits {
   int iterations = kMaxStageIterations;
   int restoration_iterations = -1;  ///< successive; -1: the backend's own
+  /// CPU seconds of the planning thread (SolverOptions::max_cpu_time_s), StageTimeLimits'.
   double seconds = std::numeric_limits<double>::infinity();
   bool warm_pivot_tolerance = false;  ///< kWarmPivotTolerance when the stage is warm-started
   /// The stage's point only starts another stage: kStart*Tolerance instead of the backend's
@@ -207,7 +209,7 @@ struct StageLimits {
   bool limited_memory_retry = false;
   /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
   std::vector<char> segment_rows{};
-  /// Iterations and seconds an earlier attempt of the same stage spent: taken off its limits.
+  /// Iterations and CPU seconds an earlier attempt of the same stage spent: taken off its limits.
   int spent_iterations = 0;
   double spent_s = 0.0;
 };
@@ -254,7 +256,8 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   SolverOptions so;
   const bool warm = c.options.warm_start.has_value();
   const StageBudget budget = stageBudget(c, limits);
-  so.max_time_s = std::max(0.05, std::min(budget.seconds - limits.spent_s, c.remaining()));
+  so.max_time_s = std::max(0.05, c.remaining());
+  so.max_cpu_time_s = std::max(0.05, budget.seconds - limits.spent_s);
   so.max_iterations = std::max(1, budget.iterations - limits.spent_iterations);
   so.max_restoration_iterations = limits.restoration_iterations;
   so.exact_hessian = c.options.exact_hessian;
@@ -296,7 +299,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
     again.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario, to);
     so.exact_hessian = false;
     so.stage = name + "_limited_memory";
-    so.max_time_s = std::max(0.05, std::min(budget.seconds - limits.spent_s, c.remaining()));
+    so.max_time_s = std::max(0.05, c.remaining());
     again.solver = solver.solve(*again.nlp, z0, so);
     report(c, so.stage, *again.nlp, again.solver);
     if (goodStart(again) || stopped(again)) return again;
@@ -349,9 +352,9 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
   if (!again) return first;
   StageLimits rest = all;
   rest.spent_iterations = sr.iterations;
-  rest.spent_s = sr.solve_time_s;
+  rest.spent_s = sr.solve_cpu_s;
   const StageBudget budget = stageBudget(c, all);
-  if (sr.iterations >= budget.iterations || sr.solve_time_s >= budget.seconds) return first;
+  if (sr.iterations >= budget.iterations || sr.solve_cpu_s >= budget.seconds) return first;
   c.result.stages.back().name = "solve_screened";
   if (!sr.converged()) return solvePhase(c, solver, "solve", spi, start, coarse, rest);
   const MultipleShooting& nf = *first.nlp;
@@ -451,9 +454,9 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
   if (!goodStart(last)) return out.last = std::move(last), std::move(out);
   out.reached = 0.0;
   double step = first_step;
-  const auto t0 = Clock::now();
+  const double cpu0 = threadCpuSeconds();
   for (int solves = 1; solves < kContinuationSolves && step >= min_step &&
-                       secondsSince(t0) < c.options.stage_time_limits.continuation_s * c.limitScale();
+                       threadCpuSeconds() - cpu0 < c.options.stage_time_limits.continuation_s * c.limitScale();
        ++solves) {
     const double lambda = std::min(1.0, out.reached + step);
     const MultipleShooting& n = *last.nlp;
