@@ -5,8 +5,8 @@
 #pragma once
 
 #include <functional>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>

@@ -291,7 +291,7 @@ class Adapter final : public Ipopt::TNLP {
   int evaluations_ = 0, iterations_ = 0;
   std::chrono::steady_clock::time_point start_;
   double cpu_start_ = 0.0;  ///< threadCpuSeconds() at the start
-  double diverged_ = 0.0;  ///< the dual infeasibility that stopped a diverging solve (0: none did)
+  double diverged_ = 0.0;   ///< the dual infeasibility that stopped a diverging solve (0: none did)
   bool cancelled_ = false, timed_out_ = false, finalized_ = false;
   std::string error_;
   Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
