@@ -583,24 +583,31 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
     EXPECT_EQ(late.status, SolverStatus::kTimeLimit) << toString(b) << ": " << late.detail;
     EXPECT_LT(late.solve_time_s, 1.0) << toString(b);
     // The CPU-time limit counts the solving thread's work, not its waiting: iterations that sleep
-    // 50 ms each stay inside 20 ms of CPU time, ones that compute 50 ms each do not.
+    // 100 ms each converge inside 150 ms of CPU time (the toy's own solve takes a few ms, ~30 ms
+    // under the sanitizers) though they take longer by the wall clock; ones that compute for
+    // 200 ms each stop there.
     SolverOptions waits;
-    waits.max_cpu_time_s = 0.02;
-    waits.on_iteration = t.on_iteration;
+    waits.max_cpu_time_s = 0.15;
+    waits.on_iteration = [](const IterationInfo&) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      return true;
+    };
     const SolverResult slept = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), waits);
     EXPECT_EQ(slept.status, SolverStatus::kConverged) << toString(b) << ": " << slept.detail;
-    EXPECT_GT(slept.solve_time_s, 0.1) << toString(b);
-    EXPECT_LT(slept.solve_cpu_s, 0.02) << toString(b);
+    EXPECT_GT(slept.solve_time_s, waits.max_cpu_time_s) << toString(b);
+    EXPECT_LT(slept.solve_cpu_s, waits.max_cpu_time_s) << toString(b);
     SolverOptions works = waits;
     works.on_iteration = [](const IterationInfo&) {
-      const double until = threadCpuSeconds() + 0.05;
+      const double until = threadCpuSeconds() + 0.2;
       volatile double x = 0.0;
       while (threadCpuSeconds() < until) x = x + 1.0;
       return true;
     };
     const SolverResult busy = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), works);
     EXPECT_EQ(busy.status, SolverStatus::kTimeLimit) << toString(b) << ": " << busy.detail;
-    EXPECT_GE(busy.solve_cpu_s, 0.05) << toString(b);
+    EXPECT_GE(busy.solve_cpu_s, 0.2) << toString(b);
+    EXPECT_LE(busy.iterations, 2) << toString(b);  // SLSQP holds its limits at its next point
+
     if (b == SolverBackend::kIpopt) {  // a dual infeasibility beyond the bound: diverging
       SolverOptions d;
       d.max_dual_infeasibility = 1e-3;
