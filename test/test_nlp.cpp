@@ -573,12 +573,16 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
     SolverOptions c;
     c.on_iteration = [](const IterationInfo&) { return false; };
     EXPECT_EQ(makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), c).status, SolverStatus::kCancelled) << toString(b);
+    // Iterations that each sleep `ms`: wall time without CPU time.
+    const auto sleeping = [](int ms) {
+      return [ms](const IterationInfo&) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+        return true;
+      };
+    };
     SolverOptions t;  // an iteration that outlasts the time limit ends the solve there
     t.max_time_s = 0.02;
-    t.on_iteration = [](const IterationInfo&) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      return true;
-    };
+    t.on_iteration = sleeping(50);
     const SolverResult late = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), t);
     EXPECT_EQ(late.status, SolverStatus::kTimeLimit) << toString(b) << ": " << late.detail;
     EXPECT_LT(late.solve_time_s, 1.0) << toString(b);
@@ -588,10 +592,7 @@ TEST(Backends, LimitsCancellationAndEvaluationErrorsMapToTheNeutralStatus) {
     // 200 ms each stop there.
     SolverOptions waits;
     waits.max_cpu_time_s = 0.15;
-    waits.on_iteration = [](const IterationInfo&) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      return true;
-    };
+    waits.on_iteration = sleeping(100);
     const SolverResult slept = makeSolver(b)->solve(toy, Eigen::Vector2d(3, -1), waits);
     EXPECT_EQ(slept.status, SolverStatus::kConverged) << toString(b) << ": " << slept.detail;
     EXPECT_GT(slept.solve_time_s, waits.max_cpu_time_s) << toString(b);
