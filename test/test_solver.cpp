@@ -100,12 +100,18 @@ TEST(Planner, Table3TrendsHoldBetweenConvergedPlans) {
   const PlanResult &c1 = planFor("case1"), &c2 = planFor("case2"), &c3 = planFor("case3"), &c4 = planFor("case4");
   for (const PlanResult* r : {&c1, &c2, &c3, &c4}) {
     ASSERT_TRUE(r->success) << r->scenario.name << ": " << r->message;
-    // The coarse solve only starts the requested grid and stops at loose tolerances; the
-    // requested grid's solve keeps Ipopt's tight ones (its scaled violation ~1e-7 and below).
+    // Every Ipopt stage stops at Ipopt's scaled constraint tolerance 1e-5 (0.1 m, 1e-6 rad); the
+    // plan is the requested grid's point polished onto the constraints on the 8x finer grid, and
+    // a first-order point of the NLP.
     const StageReport* solve = findStage(*r, "solve");
+    const StageReport* refine = findStage(*r, "refine");
     ASSERT_NE(solve, nullptr) << stagesSummary(r->stages);
+    ASSERT_NE(refine, nullptr) << stagesSummary(r->stages);
     EXPECT_EQ(solve->status, "CONVERGED");
-    EXPECT_LT(solve->max_violation, 1e-6) << r->scenario.name << ": " << stagesSummary(r->stages);
+    EXPECT_LT(solve->max_violation, 1e-5) << r->scenario.name << ": " << stagesSummary(r->stages);
+    EXPECT_EQ(refine->status, "REFINED");
+    EXPECT_LT(refine->max_violation, 1e-9) << r->scenario.name << ": " << stagesSummary(r->stages);
+    EXPECT_TRUE(r->first_order_optimal) << r->scenario.name << ": residual " << r->kkt_residual;
   }
   EXPECT_LT(c1.final_time_s, c2.final_time_s);
   EXPECT_LT(c2.final_time_s, c3.final_time_s);

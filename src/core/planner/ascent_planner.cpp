@@ -185,12 +185,22 @@ int stepsPerInterval(const PlanOptions& o) {
   return k * ((spi + k - 1) / k);
 }
 
-/// Scaled optimality and constraint tolerances of a stage whose point only starts another one
-/// (the coarse solve, a wind continuation step): 1e-5 is 0.1 m of position and 1e-6 rad of gamma.
-/// Ipopt's last iterations to 1e-8 / 1e-9 move such a point less than the next grid does (its
-/// defects start at ~1e-2): measured, cases 1-4 take 5-14 fewer iterations in all with the same
-/// t_f (docs/BENCHMARKS.md "Tolerances of a start").
-constexpr double kStartOptimalityTolerance = 1e-4, kStartConstraintTolerance = 1e-5;
+/// Scaled constraint tolerance (Ipopt's `constr_viol_tol`) of every Ipopt stage: 1e-5 is 0.1 m of
+/// position and 1e-6 rad of gamma. No Ipopt point is returned as it is: a stage's point starts
+/// another one, or it is the requested grid's, which is polished onto the constraints to
+/// kPolishTolerance and verified on the plan's own grid (polishOnGrid).
+constexpr double kIpoptConstraintTolerance = 1e-5;
+/// Scaled optimality tolerance (Ipopt's `tol`) of a stage whose point only starts another one (the
+/// coarse solve, a wind continuation step): Ipopt's last iterations move such a point less than
+/// the next grid does (its defects start at ~1e-2): measured, cases 1-4 take 5-14 fewer
+/// iterations in all with the same t_f (docs/BENCHMARKS.md "Tolerances of a start").
+constexpr double kStartOptimalityTolerance = 1e-4;
+/// Scaled optimality tolerance of the requested grid's solve, whose point is the plan: the cost
+/// within ~1e-4 relative of Ipopt's default 1e-8 in a third to a half fewer iterations (cases 1-4
+/// and the replans; 1e-4 lost 3e-4 of the cost of a calm-air station with the energy weighed,
+/// docs/BENCHMARKS.md "Tolerances of a plan"). Its first-order residual is checked either way
+/// (kKktTolerance).
+constexpr double kPlanOptimalityTolerance = 1e-5;
 
 /// What one stage may spend at most (besides the plan's own deadline).
 struct StageLimits {
@@ -199,8 +209,8 @@ struct StageLimits {
   /// CPU seconds of the planning thread (SolverOptions::max_cpu_time_s), StageTimeLimits'.
   double seconds = std::numeric_limits<double>::infinity();
   bool warm_pivot_tolerance = false;  ///< kWarmPivotTolerance when the stage is warm-started
-  /// The stage's point only starts another stage: kStart*Tolerance instead of the backend's
-  /// defaults (SolverOptions).
+  /// The stage's point only starts another stage: kStartOptimalityTolerance, not
+  /// kPlanOptimalityTolerance.
   bool start_only = false;
   /// A solve from a start with the exact Hessian that ends as no good start (goodStart) is tried
   /// once more, from the same start, with the limited-memory Hessian, whose positive-definite
@@ -263,9 +273,9 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   so.exact_hessian = c.options.exact_hessian;
   so.on_iteration = c.options.on_iteration;
   so.stage = name;
-  if (limits.start_only) {
-    so.optimality_tolerance = kStartOptimalityTolerance;
-    so.constraint_tolerance = kStartConstraintTolerance;
+  if (c.options.backend == SolverBackend::kIpopt) {
+    so.optimality_tolerance = limits.start_only ? kStartOptimalityTolerance : kPlanOptimalityTolerance;
+    so.constraint_tolerance = kIpoptConstraintTolerance;
   }
   const bool earlier_multipliers =
       earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints();
