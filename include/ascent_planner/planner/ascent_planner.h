@@ -41,9 +41,9 @@ struct WarmStart {
 /// Counted in the planning thread's CPU time (threadCpuSeconds), which on an idle machine is its
 /// wall time; a loaded machine makes a stage take longer by the wall clock, and ends it sooner
 /// only as far as the load slows the thread's own work (docs/BENCHMARKS.md "Stage limits in CPU
-/// time"). A
-/// stage stopped by its own limit is a solve that did not converge: the plan goes on to its next
-/// start or ends NOT_CONVERGED, unlike the plan's own max_time_s, a wall-clock limit (TIMEOUT).
+/// time"). A stage stopped by its own limit is a solve that did not converge: the plan goes on to
+/// its next start or ends NOT_CONVERGED, unlike the plan's own max_time_s, a wall-clock limit
+/// (TIMEOUT).
 /// Set from code (PlanOptions::stage_time_limits, e.g. larger ones on a slower computer); not a key
 /// of config/planner.yaml, a node parameter or a command-line flag.
 struct StageTimeLimits {
