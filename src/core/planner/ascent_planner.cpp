@@ -325,14 +325,20 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
 /// them in one dense front). The solution must stay kScreenKeep of it away in those segments.
 constexpr double kScreenDistance = 1.0, kScreenKeep = 0.5;
 
+/// Re-screenings of the requested grid (below) before a solution that still comes near a bound
+/// it left out is solved again with every row.
+constexpr int kMaxRescreens = 2;
+
 /// The requested grid's solve. From a start near a solution (`near`: a coarse solve or wind
 /// continuation that is a good start, or a replan's previous plan) it leaves out of each segment
-/// the path constraints the start keeps kScreenDistance from their bounds (nearPathRows), and
-/// solves again with every row from that solution when the solution comes closer than
-/// kScreenKeep to a bound it left out, or from the start when that solve does not converge; the
-/// first stage is then reported as "solve_screened". Both attempts share the stage's iterations
-/// and seconds (StageTimeLimits::solve_s, warm_s): a screened solve that used them up, or was
-/// stopped by a time limit, is not solved again. Measured: docs/BENCHMARKS.md "Rows left out".
+/// the path constraints the start keeps kScreenDistance from their bounds (nearPathRows). When
+/// the solution comes closer than kScreenKeep to a bound it left out, it is solved again from
+/// there with the rows that solution keeps within kScreenDistance added (up to kMaxRescreens
+/// times), then with every row; when a screened solve does not converge, again from the start
+/// with every row. Each screened stage is then reported as "solve_screened". All attempts share
+/// the stage's iterations and seconds (StageTimeLimits::solve_s, warm_s): a screened solve that
+/// used them up, or was stopped by a time limit, is not solved again. Measured:
+/// docs/BENCHMARKS.md "Rows left out".
 PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& start,
                                const PhaseResult* coarse) {
   // The stage's seconds stop Ipopt crawling far from feasible (StageTimeLimits::solve_s). SLSQP has
@@ -350,25 +356,41 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
   screened.segment_rows = nearPathRows(set, start.states, segments, start.controls.endTime(), kScreenDistance);
   if (std::all_of(screened.segment_rows.begin(), screened.segment_rows.end(), [](char k) { return k != 0; }))
     return solvePhase(c, solver, "solve", spi, start, coarse, all);
-  PhaseResult first = solvePhase(c, solver, "solve", spi, start, coarse, screened);
-  const SolverResult& sr = first.solver;
-  if (sr.status == SolverStatus::kCancelled || sr.status == SolverStatus::kTimeLimit) return first;
-  bool again = !sr.converged();
-  if (!again) {
-    const std::vector<char> needed =
-        nearPathRows(set, first.nlp->trajectory(sr.z), segments, first.nlp->finalTime(sr.z), kScreenKeep);
-    for (std::size_t k = 0; k < needed.size() && !again; ++k) again = needed[k] && !screened.segment_rows[k];
-  }
-  if (!again) return first;
-  StageLimits rest = all;
-  rest.spent_iterations = sr.iterations;
-  rest.spent_s = sr.solve_cpu_s;
+  PhaseResult last = solvePhase(c, solver, "solve", spi, start, coarse, screened);
   const StageBudget budget = stageBudget(c, all);
-  if (sr.iterations >= budget.iterations || sr.solve_cpu_s >= budget.seconds) return first;
-  c.result.stages.back().name = "solve_screened";
-  if (!sr.converged()) return solvePhase(c, solver, "solve", spi, start, coarse, rest);
-  const MultipleShooting& nf = *first.nlp;
-  return solvePhase(c, solver, "solve", spi, startFrom(nf.schedule(sr.z), nf.trajectory(sr.z)), &first, rest);
+  StageLimits rest = all;
+  for (int rescreens = 0;; ++rescreens) {
+    const SolverResult& sr = last.solver;
+    if (sr.status == SolverStatus::kCancelled || sr.status == SolverStatus::kTimeLimit) return last;
+    bool again = !sr.converged();
+    if (!again) {
+      const std::vector<char> needed =
+          nearPathRows(set, last.nlp->trajectory(sr.z), segments, last.nlp->finalTime(sr.z), kScreenKeep);
+      for (std::size_t k = 0; k < needed.size() && !again; ++k) again = needed[k] && !screened.segment_rows[k];
+    }
+    if (!again) return last;
+    rest.spent_iterations += sr.iterations;
+    rest.spent_s += sr.solve_cpu_s;
+    if (rest.spent_iterations >= budget.iterations || rest.spent_s >= budget.seconds) return last;
+    c.result.stages.back().name = "solve_screened";
+    if (!sr.converged()) {
+      rest.segment_rows.clear();
+      return solvePhase(c, solver, "solve", spi, start, coarse, rest);
+    }
+    const MultipleShooting& nf = *last.nlp;
+    const Trajectory solved = nf.trajectory(sr.z);
+    const WarmStart from = startFrom(nf.schedule(sr.z), solved);
+    rest.segment_rows.clear();
+    if (rescreens < kMaxRescreens) {
+      const std::vector<char> near_solution = nearPathRows(set, solved, segments, nf.finalTime(sr.z), kScreenDistance);
+      for (std::size_t k = 0; k < near_solution.size(); ++k) screened.segment_rows[k] |= near_solution[k];
+      if (!std::all_of(screened.segment_rows.begin(), screened.segment_rows.end(), [](char k) { return k != 0; }))
+        rest.segment_rows = screened.segment_rows;
+    }
+    PhaseResult next = solvePhase(c, solver, "solve", spi, from, &last, rest);
+    if (rest.segment_rows.empty()) return next;
+    last = std::move(next);
+  }
 }
 
 /// Whether a coarse phase ended kilometres from feasible with Ipopt unable to do better (local
