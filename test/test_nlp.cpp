@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -642,6 +643,14 @@ TEST(Backends, IpoptIgnoresAnOptionsFileInTheWorkingDirectory) {
   EXPECT_EQ(r.status, SolverStatus::kConverged) << r.detail;
   EXPECT_GT(r.iterations, 1);
   EXPECT_NEAR(r.z(0), 0.5, 1e-6);
+}
+
+// MUMPS' SCOTCH ordering runs on one thread (ipopt_solver.cpp): with a thread per core, how the
+// threads interleaved changed the ordering, and with it a plan's iterations from one run to the next.
+TEST(Backends, ScotchOrdersOnOneThread) {
+  const char* threads = std::getenv("SCOTCH_PTHREAD_NUMBER");
+  ASSERT_NE(threads, nullptr);
+  EXPECT_STREQ(threads, "1");
 }
 
 // The pivot tolerance reaches MUMPS through Ipopt: a valid one solves as before, one Ipopt

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <iomanip>
 #include <limits>
@@ -22,6 +23,15 @@
 // repeat the same request planned alone. Declared weak: SCOTCH comes in as MUMPS' dependency, and
 // a MUMPS built without it has nothing to reset.
 extern "C" void SCOTCH_randomReset(void) __attribute__((weak));
+
+namespace {
+// SCOTCH 7 orders with a thread per core unless told otherwise, and how its threads interleave
+// changes the ordering: the same request planned twice took other iterations (case 3 on 201 nodes:
+// 67-100 in its requested grid's first solve) and could end at another local optimum. One thread
+// orders every solve the same (docs/BENCHMARKS.md "MUMPS' ordering"). Set when the library is
+// loaded, before the program starts threads of its own; a value the user set is kept.
+const bool kScotchOneThread = ::setenv("SCOTCH_PTHREAD_NUMBER", "1", 0) == 0;
+}  // namespace
 
 namespace ascent_planner {
 
