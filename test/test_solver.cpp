@@ -276,7 +276,7 @@ TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
   // In the same wind the warm start goes straight to the requested grid. Far from this wind's
   // solution, its solve with the path rows the start keeps far from their bounds left out
   // ("solve_screened") ends near one of them, and the requested grid is solved again from there
-  // with every row ("solve").
+  // (re-screened: "solve_screened" again, or with every row) until a solve ("solve") converges.
   po.warm_start->wind = stronger.environment().wind;
   const PlanResult same = planAscent(stronger, sc, po);
   ASSERT_TRUE(same.success) << same.message;
@@ -284,12 +284,13 @@ TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
   const std::string summary = stagesSummary(same.stages);
   for (const StageReport& s : same.stages)
     EXPECT_TRUE(s.name == "solve" || s.name == "solve_screened" || s.name == "refine") << summary;
-  const auto screened = std::find_if(same.stages.begin(), same.stages.end(),
+  const auto screened = std::find_if(same.stages.rbegin(), same.stages.rend(),
                                      [](const StageReport& s) { return s.name == "solve_screened"; });
-  ASSERT_NE(screened, same.stages.end()) << summary;
-  ASSERT_NE(screened + 1, same.stages.end()) << summary;
-  EXPECT_EQ((screened + 1)->name, "solve") << summary;
-  EXPECT_EQ((screened + 1)->status, "CONVERGED") << summary;
+  ASSERT_NE(screened, same.stages.rend()) << summary;
+  ASSERT_NE(screened, same.stages.rbegin()) << summary;
+  EXPECT_EQ((screened - 1)->name, "solve") << summary;
+  EXPECT_EQ((screened - 1)->status, "CONVERGED") << summary;
+  EXPECT_EQ(same.stages.front().name, "solve_screened") << summary;
 }
 
 // Mid-flight replans into jets 30 % and 60 % stronger than their plan's, 5 km up, where the
