@@ -645,6 +645,37 @@ TEST(Backends, IpoptIgnoresAnOptionsFileInTheWorkingDirectory) {
   EXPECT_NEAR(r.z(0), 0.5, 1e-6);
 }
 
+// The options file named by kIpoptOptionsFileVariable is read after the planner's options and
+// overrides them (here: one iteration); a file that cannot be read, or an option Ipopt does not
+// know, ends the solve before any iteration instead of being ignored.
+TEST(Backends, IpoptReadsTheOptionsFileTheEnvironmentNames) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("ascent_ipopt_env_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "one_iteration.opt") << "max_iter 1\n";
+  std::ofstream(dir / "unknown.opt") << "no_such_ipopt_option 1\n";
+  struct Unset {  // the variable never outlives the test, whatever it asserts
+    ~Unset() { ::unsetenv(kIpoptOptionsFileVariable); }
+  } unset;
+  const auto solveWith = [&](const fs::path& file) {
+    ::setenv(kIpoptOptionsFileVariable, file.c_str(), 1);
+    Toy toy;
+    return makeSolver(SolverBackend::kIpopt)->solve(toy, Eigen::Vector2d(3, -1), SolverOptions());
+  };
+  const SolverResult one = solveWith(dir / "one_iteration.opt");
+  EXPECT_EQ(one.status, SolverStatus::kIterationLimit) << one.detail;
+  EXPECT_LE(one.iterations, 1);
+  const SolverResult missing = solveWith(dir / "missing.opt");
+  EXPECT_EQ(missing.status, SolverStatus::kInvalidProblem);
+  EXPECT_NE(missing.detail.find("cannot read"), std::string::npos) << missing.detail;
+  const SolverResult unknown = solveWith(dir / "unknown.opt");
+  EXPECT_EQ(unknown.status, SolverStatus::kInvalidProblem) << unknown.detail;
+  fs::remove_all(dir);
+  ::unsetenv(kIpoptOptionsFileVariable);
+  const SolverResult plain = solveWith("");
+  EXPECT_EQ(plain.status, SolverStatus::kConverged) << plain.detail;
+}
+
 // MUMPS' SCOTCH ordering runs on one thread (ipopt_solver.cpp): with a thread per core, how the
 // threads interleaved changed the ordering, and with it a plan's iterations from one run to the next.
 TEST(Backends, ScotchOrdersOnOneThread) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -355,13 +356,31 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
   }
   SolverResult r;
-  // No options file: Initialize() without one reads `ipopt.opt` from the working directory, so a
-  // stray file there (a user's, the ROS node's ~/.ros) would silently change every plan.
+  // No options file from the working directory: Initialize() without a stream reads `ipopt.opt`
+  // there, so a stray file (a user's, the ROS node's ~/.ros) would silently change every plan.
+  // For measurements, kIpoptOptionsFileVariable names an options file read after the planner's
+  // options, whose values it overrides (print_level with output_file, mumps_pivot_order, ...);
+  // one that cannot be read, or that Ipopt rejects, ends the solve before any iteration.
+  std::ifstream options_file;
   std::istringstream no_options_file;
-  if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded) {
+  std::istream* options_stream = &no_options_file;
+  const char* options_path = std::getenv(kIpoptOptionsFileVariable);
+  if (options_path && *options_path) {
+    options_file.open(options_path);
+    if (!options_file) {
+      r.z = z0;
+      r.status = SolverStatus::kInvalidProblem;
+      r.detail = std::string(kIpoptOptionsFileVariable) + ": cannot read " + options_path;
+      return r;
+    }
+    options_stream = &options_file;
+  }
+  if (app->Initialize(*options_stream) != Ipopt::Solve_Succeeded) {
     r.z = z0;
     r.status = SolverStatus::kInvalidProblem;
-    r.detail = "Ipopt failed to initialize";
+    r.detail = options_stream == &options_file
+                   ? std::string("Ipopt rejected the options of ") + kIpoptOptionsFileVariable + "=" + options_path
+                   : "Ipopt failed to initialize";
     return r;
   }
   if (SCOTCH_randomReset) SCOTCH_randomReset();  // every solve's ordering as if it were the first
