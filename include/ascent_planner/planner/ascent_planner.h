@@ -36,8 +36,8 @@ struct WarmStart {
   WindModelPtr wind;
 };
 
-/// Time of each stage of a plan at most, s, on the default grid (>= 1000 RK4 steps; a finer grid's
-/// limits grow with its steps), measured on the 2-core reference machine of docs/BENCHMARKS.md.
+/// Time of each stage of a plan at most, s, on grids of up to 1000 RK4 steps and 201 nodes (a finer
+/// grid's limits grow with its steps and nodes), measured on the 2-core reference machine of docs/BENCHMARKS.md.
 /// Counted in the planning thread's CPU time (threadCpuSeconds), which on an idle machine is its
 /// wall time; a loaded machine makes a stage take longer by the wall clock, and ends it sooner
 /// only as far as the load slows the thread's own work (docs/BENCHMARKS.md "Stage limits in CPU
@@ -59,12 +59,13 @@ struct StageTimeLimits {
   double continuation_step_s = 5.0;
   /// All the wind continuation's steps after its first solve.
   double continuation_s = 20.0;
-  /// Ipopt's solve of the requested grid (SLSQP's, its whole plan, has only max_time_s): from a
-  /// coarse point it converged in at most 1.9 s (15-55 iterations) in the sweeps, and a 201-node
-  /// plan takes ~5 s in all; the ones that failed ran 11-96 s, up to 0.6 s an iteration (inertia
-  /// corrections far from feasible), before Ipopt gave up. Stopped here: NOT_CONVERGED, "the
-  /// requested grid's solve limit".
-  double solve_s = 20.0;
+  /// Ipopt's solve of the requested grid, its re-screenings included (SLSQP's, its whole plan, has
+  /// only max_time_s): in five sweeps every one that led to a plan took at most 6 s (400
+  /// iterations), a 201-node one 2.6 s; the ones that ran longer diverged (inertia corrections
+  /// far from feasible, 0.1-0.6 s an iteration) and failed after 20 s and more
+  /// (docs/BENCHMARKS.md "The requested grid's limit"). Stopped here: NOT_CONVERGED, "the
+  /// requested grid's solve limit", and the plan goes on to its next start.
+  double solve_s = 10.0;
   /// Every stage of a warm-started plan (a replan from the previous plan): one that converges does
   /// so in a few seconds; one that does not (a wind that changed, Ipopt's restoration phase on
   /// 40,000 path rows) is cut short and the plan made again from the guess.

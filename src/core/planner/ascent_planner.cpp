@@ -97,9 +97,10 @@ struct PhaseResult {
 };
 
 /// The time limits of the stages (PlanOptions::stage_time_limits) were
-/// measured on the default grid, >= 1000 RK4 steps (config/planner.yaml); an iteration costs at
-/// least in proportion to the steps, and so do the limits of a finer grid (PlanContext::limitScale).
-constexpr double kLimitGridSteps = 1000.0;
+/// measured on grids of up to 1000 RK4 steps (config/planner.yaml's) and 201 control nodes; an
+/// iteration costs at least in proportion to the steps and to the nodes, and so do the limits of
+/// a finer grid (PlanContext::limitScale).
+constexpr double kLimitGridSteps = 1000.0, kLimitGridNodes = 201.0;
 
 /// The phases share the request, the deadline and the progress callback.
 struct PlanContext {
@@ -114,7 +115,9 @@ struct PlanContext {
   /// with less than 0.1 s of the plan left) rather than by its stage's own limit.
   bool stoppedByDeadline(SolverStatus status) const { return status == SolverStatus::kTimeLimit && remaining() <= 0.1; }
   /// The factor of the stages' time limits: 1 up to kLimitGridSteps, then the steps' ratio.
-  double limitScale() const { return std::max(1.0, options.min_total_steps / kLimitGridSteps); }
+  double limitScale() const {
+    return std::max({1.0, options.min_total_steps / kLimitGridSteps, options.nodes / kLimitGridNodes});
+  }
 };
 
 /// Intermediate path rows of an optimization grid per control interval and path constraint, at
@@ -329,6 +332,12 @@ constexpr double kScreenDistance = 1.0, kScreenKeep = 0.5;
 /// it left out is solved again with every row.
 constexpr int kMaxRescreens = 2;
 
+/// Whether a nearPathRows mask keeps every path constraint's rows in every segment (nothing left
+/// out, so screening would only re-solve the full problem).
+bool keepsEveryRow(const std::vector<char>& segment_rows) {
+  return std::all_of(segment_rows.begin(), segment_rows.end(), [](char k) { return k != 0; });
+}
+
 /// The requested grid's solve. From a start near a solution (`near`: a coarse solve or wind
 /// continuation that is a good start, or a replan's previous plan) it leaves out of each segment
 /// the path constraints the start keeps kScreenDistance from their bounds (nearPathRows). When
@@ -354,8 +363,7 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
   const int segments = c.options.nodes - 1;  // transcriptionOptions: a shooting segment per control interval
   StageLimits screened = all;
   screened.segment_rows = nearPathRows(set, start.states, segments, start.controls.endTime(), kScreenDistance);
-  if (std::all_of(screened.segment_rows.begin(), screened.segment_rows.end(), [](char k) { return k != 0; }))
-    return solvePhase(c, solver, "solve", spi, start, coarse, all);
+  if (keepsEveryRow(screened.segment_rows)) return solvePhase(c, solver, "solve", spi, start, coarse, all);
   PhaseResult last = solvePhase(c, solver, "solve", spi, start, coarse, screened);
   const StageBudget budget = stageBudget(c, all);
   StageLimits rest = all;
@@ -384,8 +392,7 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
     if (rescreens < kMaxRescreens) {
       const std::vector<char> near_solution = nearPathRows(set, solved, segments, nf.finalTime(sr.z), kScreenDistance);
       for (std::size_t k = 0; k < near_solution.size(); ++k) screened.segment_rows[k] |= near_solution[k];
-      if (!std::all_of(screened.segment_rows.begin(), screened.segment_rows.end(), [](char k) { return k != 0; }))
-        rest.segment_rows = screened.segment_rows;
+      if (!keepsEveryRow(screened.segment_rows)) rest.segment_rows = screened.segment_rows;
     }
     PhaseResult next = solvePhase(c, solver, "solve", spi, from, &last, rest);
     if (rest.segment_rows.empty()) return next;
