@@ -37,7 +37,8 @@ struct WarmStart {
 };
 
 /// Time of each stage of a plan at most, s, on grids of up to 1000 RK4 steps and 201 nodes (a finer
-/// grid's limits grow with its steps and nodes), measured on the 2-core reference machine of docs/BENCHMARKS.md.
+/// grid's limits grow with its steps and nodes), measured on the 2-core reference machine of
+/// docs/BENCHMARKS.md.
 /// Counted in the planning thread's CPU time (threadCpuSeconds), which on an idle machine is its
 /// wall time; a loaded machine makes a stage take longer by the wall clock, and ends it sooner
 /// only as far as the load slows the thread's own work (docs/BENCHMARKS.md "Stage limits in CPU

@@ -114,7 +114,8 @@ struct PlanContext {
   /// Whether a solve that ended with `status` was stopped by the plan's deadline (its time limit
   /// with less than 0.1 s of the plan left) rather than by its stage's own limit.
   bool stoppedByDeadline(SolverStatus status) const { return status == SolverStatus::kTimeLimit && remaining() <= 0.1; }
-  /// The factor of the stages' time limits: 1 up to kLimitGridSteps, then the steps' ratio.
+  /// The factor of the stages' time limits: 1 up to kLimitGridSteps and kLimitGridNodes, then the
+  /// larger of the steps' and the nodes' ratios.
   double limitScale() const {
     return std::max({1.0, options.min_total_steps / kLimitGridSteps, options.nodes / kLimitGridNodes});
   }
