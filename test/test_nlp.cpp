@@ -10,8 +10,10 @@
 #include <fstream>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -674,6 +676,49 @@ TEST(Backends, IpoptReadsTheOptionsFileTheEnvironmentNames) {
   ::unsetenv(kIpoptOptionsFileVariable);
   const SolverResult plain = solveWith("");
   EXPECT_EQ(plain.status, SolverStatus::kConverged) << plain.detail;
+}
+
+// A warm start from a neighbouring problem's solution (a continuation step) restarts Ipopt's
+// barrier at kNeighbourBarrier and lowers it monotonically; a warm start near this problem's own
+// solution keeps Ipopt's adaptive barrier from 1e-6. Read from Ipopt's iteration log (its lg(mu)
+// column), which the options file writes to a file.
+TEST(Backends, IpoptRestartsTheBarrierOfANeighbouringStart) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("ascent_ipopt_mu_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path log = dir / "ipopt.log";
+  std::ofstream(dir / "log.opt") << "output_file " << log.string() << "\nfile_print_level 5\n";
+  struct Unset {
+    ~Unset() { ::unsetenv(kIpoptOptionsFileVariable); }
+  } unset;
+  ::setenv(kIpoptOptionsFileVariable, (dir / "log.opt").c_str(), 1);
+  const auto barriers = [&](bool neighbour) {  // lg(mu) of iterations 0, 1, ...
+    Toy toy;
+    SolverOptions o;
+    o.warm_start = true;
+    o.warm_from_neighbour = neighbour;
+    const SolverResult r = makeSolver(SolverBackend::kIpopt)->solve(toy, Eigen::Vector2d(0.6, 1.4), o);
+    EXPECT_EQ(r.status, SolverStatus::kConverged) << r.detail;
+    EXPECT_NEAR(r.z(0), 0.5, 1e-6);
+    std::vector<double> lg_mu;
+    std::ifstream in(log);
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      std::string iter, objective, inf_pr, inf_du, mu;
+      if (row >> iter >> objective >> inf_pr >> inf_du >> mu && iter == std::to_string(lg_mu.size()))
+        lg_mu.push_back(std::stod(mu));
+    }
+    return lg_mu;
+  };
+  const std::vector<double> neighbour = barriers(true);
+  ASSERT_GE(neighbour.size(), 2u);
+  EXPECT_NEAR(neighbour[0], std::log10(kNeighbourBarrier), 0.05);
+  for (size_t k = 1; k < neighbour.size(); ++k) EXPECT_LE(neighbour[k], neighbour[k - 1]) << "iteration " << k;
+  const std::vector<double> near = barriers(false);
+  ASSERT_GE(near.size(), 2u);
+  EXPECT_LT(near[1], -5.5);  // adaptive, from mu_init 1e-6
+  fs::remove_all(dir);
 }
 
 // MUMPS' SCOTCH ordering runs on one thread (ipopt_solver.cpp): with a thread per core, how the

@@ -12,6 +12,13 @@ namespace ascent_planner {
 /// read, not even an `ipopt.opt` in the working directory.
 inline constexpr const char* kIpoptOptionsFileVariable = "ASCENT_PLANNER_IPOPT_OPTIONS";
 
+/// Barrier parameter (scaled) at which a warm start from a neighbouring problem's solution
+/// (SolverOptions::warm_from_neighbour, a continuation step) restarts, lowered monotonically from
+/// there. Measured (docs/BENCHMARKS.md "The barrier of a continuation step"): on eight sweeps the
+/// jet-stream stations took 22 % less time than with the adaptive rule, as many planned; on eight
+/// of them, 1e-2, 1e-4 and 1e-5 took as long as the adaptive rule or longer.
+inline constexpr double kNeighbourBarrier = 1e-3;
+
 /// Ipopt on the sparse problem: every constraint row and the Jacobian pattern passed through as
 /// declared, the exact Hessian when the problem has one and SolverOptions::exact_hessian is set
 /// (limited-memory BFGS otherwise). Ipopt's headers stay in ipopt_solver.cpp; its return codes

@@ -71,6 +71,11 @@ struct SolverOptions {
   /// Ipopt only: start the barrier parameter small and the slacks at the given multipliers,
   /// for a start close to a solution (a replan or a refinement).
   bool warm_start = false;
+  /// Ipopt only, with warm_start: the start solves a neighbouring problem (a continuation step),
+  /// not this one: the barrier parameter restarts at kNeighbourBarrier and falls monotonically
+  /// (Fiacco-McCormick) instead of Ipopt's adaptive rule from 1e-6, which keeps such a start on
+  /// its old active set (docs/BENCHMARKS.md "The barrier of a continuation step").
+  bool warm_from_neighbour = false;
   /// Ipopt only: MUMPS' relative pivot tolerance (0: Ipopt's own, 1e-6). Ipopt raises it itself,
   /// up to its mumps_pivtolmax, when a factorization is not accurate enough.
   double pivot_tolerance = 0.0;

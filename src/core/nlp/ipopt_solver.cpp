@@ -354,6 +354,10 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
     app->Options()->SetNumericValue("mu_init", 1e-6);
     app->Options()->SetNumericValue("warm_start_bound_push", 1e-9);
     app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-9);
+    if (options.warm_from_neighbour) {
+      app->Options()->SetStringValue("mu_strategy", "monotone");
+      app->Options()->SetNumericValue("mu_init", kNeighbourBarrier);
+    }
   }
   SolverResult r;
   // No options file from the working directory: Initialize() without a stream reads `ipopt.opt`

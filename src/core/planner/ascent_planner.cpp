@@ -221,6 +221,9 @@ struct StageLimits {
   /// approximation steps more safely far from feasible; its stage is `<name>_limited_memory`, with
   /// limits of its own, and its result is the stage's when it is a good start (or was stopped).
   bool limited_memory_retry = false;
+  /// The start is the solution of a neighbouring problem (a continuation step from the last
+  /// lambda's): SolverOptions::warm_from_neighbour.
+  bool neighbouring_start = false;
   /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
   std::vector<char> segment_rows{};
   /// Iterations and CPU seconds an earlier attempt of the same stage spent: taken off its limits.
@@ -302,6 +305,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   // Every warm-started solve of a replan, and a continuation step (limits), has the warm pivot
   // tolerance; a cold plan's requested grid after its coarse solve keeps Ipopt's.
   if (so.warm_start && (warm || limits.warm_pivot_tolerance)) so.pivot_tolerance = kWarmPivotTolerance;
+  so.warm_from_neighbour = so.warm_start && limits.neighbouring_start;
   out.solver = solver.solve(*out.nlp, z0, so);
   report(c, name, *out.nlp, out.solver);
   const auto stopped = [&](const PhaseResult& p) {
@@ -480,6 +484,7 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
                                  : StageLimits{kMaxStageIterations, kCoarseRestoration,
                                                c.options.stage_time_limits.coarse_s, false, true};
     limits.limited_memory_retry = !earlier && retry_first;
+    limits.neighbouring_start = earlier != nullptr;
     return solvePhase(ctx, solver, name.str(), steps_per_interval, start, earlier, limits);
   };
   const auto interrupted = [&](const PhaseResult& p) {
