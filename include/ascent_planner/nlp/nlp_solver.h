@@ -72,9 +72,10 @@ struct SolverOptions {
   /// for a start close to a solution (a replan or a refinement).
   bool warm_start = false;
   /// Ipopt only, with warm_start: the start solves a neighbouring problem (a continuation step),
-  /// not this one: the barrier parameter restarts at kNeighbourBarrier and falls monotonically
-  /// (Fiacco-McCormick) instead of Ipopt's adaptive rule from 1e-6, which keeps such a start on
-  /// its old active set (docs/BENCHMARKS.md "The barrier of a continuation step").
+  /// not this one: the barrier parameter restarts at kNeighbourBarrier (ipopt_solver.h) and falls
+  /// monotonically (Fiacco-McCormick) instead of Ipopt's adaptive rule from 1e-6, the setting of a
+  /// start near the problem's own solution (docs/BENCHMARKS.md "The barrier of a continuation
+  /// step").
   bool warm_from_neighbour = false;
   /// Ipopt only: MUMPS' relative pivot tolerance (0: Ipopt's own, 1e-6). Ipopt raises it itself,
   /// up to its mumps_pivtolmax, when a factorization is not accurate enough.
