@@ -650,15 +650,19 @@ TEST(Backends, IpoptIgnoresAnOptionsFileInTheWorkingDirectory) {
 // The options file named by kIpoptOptionsFileVariable is read after the planner's options and
 // overrides them (here: one iteration); a file that cannot be read, or an option Ipopt does not
 // know, ends the solve before any iteration instead of being ignored.
+// Unsets kIpoptOptionsFileVariable when it goes out of scope: the variable never outlives a test,
+// whatever the test asserts.
+struct UnsetIpoptOptionsFile {
+  ~UnsetIpoptOptionsFile() { ::unsetenv(kIpoptOptionsFileVariable); }
+};
+
 TEST(Backends, IpoptReadsTheOptionsFileTheEnvironmentNames) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("ascent_ipopt_env_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "one_iteration.opt") << "max_iter 1\n";
   std::ofstream(dir / "unknown.opt") << "no_such_ipopt_option 1\n";
-  struct Unset {  // the variable never outlives the test, whatever it asserts
-    ~Unset() { ::unsetenv(kIpoptOptionsFileVariable); }
-  } unset;
+  const UnsetIpoptOptionsFile unset;
   const auto solveWith = [&](const fs::path& file) {
     ::setenv(kIpoptOptionsFileVariable, file.c_str(), 1);
     Toy toy;
@@ -673,8 +677,7 @@ TEST(Backends, IpoptReadsTheOptionsFileTheEnvironmentNames) {
   const SolverResult unknown = solveWith(dir / "unknown.opt");
   EXPECT_EQ(unknown.status, SolverStatus::kInvalidProblem) << unknown.detail;
   fs::remove_all(dir);
-  ::unsetenv(kIpoptOptionsFileVariable);
-  const SolverResult plain = solveWith("");
+  const SolverResult plain = solveWith("");  // empty: no file read, as if unset
   EXPECT_EQ(plain.status, SolverStatus::kConverged) << plain.detail;
 }
 
@@ -688,9 +691,7 @@ TEST(Backends, IpoptRestartsTheBarrierOfANeighbouringStart) {
   fs::create_directories(dir);
   const fs::path log = dir / "ipopt.log";
   std::ofstream(dir / "log.opt") << "output_file " << log.string() << "\nfile_print_level 5\n";
-  struct Unset {
-    ~Unset() { ::unsetenv(kIpoptOptionsFileVariable); }
-  } unset;
+  const UnsetIpoptOptionsFile unset;
   ::setenv(kIpoptOptionsFileVariable, (dir / "log.opt").c_str(), 1);
   const auto barriers = [&](bool neighbour) {  // lg(mu) of iterations 0, 1, ...
     Toy toy;
