@@ -142,6 +142,10 @@ TEST(Planner, SlsqpPlansCase1) {
 // to give): the coarse solve and the wind continuation run on a fifth of the nodes, and the
 // requested grid starts from that plan and its multipliers read by time. Case 2 plans, verified,
 // no slower an ascent than on the default 41 nodes (whose controls the finer grid can represent).
+// On segments of 5 row steps the rows are left out only twice as far from their bounds as on the
+// default grid's 25 (screenDistance): the solution does not come near a bound left out, so the
+// requested grid is solved once (with the default grid's distance it came near one and was
+// solved again: "solve_screened" then "solve").
 TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
   const PlanResult& c2 = planFor("case2");
   ASSERT_TRUE(c2.success) << c2.message;
@@ -157,6 +161,7 @@ TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
   const StageReport* solve = findStage(r, "solve");
   ASSERT_NE(solve, nullptr);
   EXPECT_EQ(solve->nodes, 201);
+  EXPECT_EQ(findStage(r, "solve_screened"), nullptr) << stagesSummary(r.stages);
   EXPECT_LE(r.final_time_s, c2.final_time_s);
 }
 

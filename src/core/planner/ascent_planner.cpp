@@ -331,7 +331,20 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
 /// solve's, a previous plan's): there the solver could only hold them inactive, and each row
 /// costs its factorizations (the rows of a segment share its 13 variables and MUMPS eliminates
 /// them in one dense front). The solution must stay kScreenKeep of it away in those segments.
+/// This is the distance on segments of kMaxRowStepsPerInterval row steps (the default grid's);
+/// screenDistance widens it on shorter ones.
 constexpr double kScreenDistance = 1.0, kScreenKeep = 0.5;
+
+/// The screen's distance on shooting segments of `row_steps` intermediate path-row steps each:
+/// kScreenDistance times the square root of how many times fewer row steps they have than the
+/// default grid's kMaxRowStepsPerInterval, at most twice it (2 km, 20 m/s, 2 m/s, 20 km, 0.2 rad
+/// on 201 nodes' 5 row steps per segment). A short segment's rows are cheap (a small dense front
+/// each), and its solution, with a control node every few RK4 steps, moves further from its start
+/// than one that averages over 25. Measured: docs/BENCHMARKS.md "The screen's distance".
+double screenDistance(int row_steps) {
+  const double fewer = static_cast<double>(kMaxRowStepsPerInterval) / std::max(row_steps, 1);
+  return kScreenDistance * std::clamp(std::sqrt(fewer), 1.0, 2.0);
+}
 
 /// Re-screenings of the requested grid (below) before a solution that still comes near a bound
 /// it left out is solved again with every row.
@@ -345,9 +358,9 @@ bool keepsEveryRow(const std::vector<char>& segment_rows) {
 
 /// The requested grid's solve. From a start near a solution (`near`: a coarse solve or wind
 /// continuation that is a good start, or a replan's previous plan) it leaves out of each segment
-/// the path constraints the start keeps kScreenDistance from their bounds (nearPathRows). When
+/// the path constraints the start keeps screenDistance from their bounds (nearPathRows). When
 /// the solution comes closer than kScreenKeep to a bound it left out, it is solved again from
-/// there with the rows that solution keeps within kScreenDistance added (up to kMaxRescreens
+/// there with the rows that solution keeps within screenDistance added (up to kMaxRescreens
 /// times), then with every row; when a screened solve does not converge, again from the start
 /// with every row. Each screened stage is then reported as "solve_screened". All attempts share
 /// the stage's iterations and seconds (StageTimeLimits::solve_s, warm_s): a screened solve that
@@ -367,7 +380,8 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
   const PathConstraintSet set(c.scenario, c.optimizer);
   const int segments = c.options.nodes - 1;  // transcriptionOptions: a shooting segment per control interval
   StageLimits screened = all;
-  screened.segment_rows = nearPathRows(set, start.states, segments, start.controls.endTime(), kScreenDistance);
+  const double distance = screenDistance(spi / pathRowStride(spi));
+  screened.segment_rows = nearPathRows(set, start.states, segments, start.controls.endTime(), distance);
   if (keepsEveryRow(screened.segment_rows)) return solvePhase(c, solver, "solve", spi, start, coarse, all);
   PhaseResult last = solvePhase(c, solver, "solve", spi, start, coarse, screened);
   const StageBudget budget = stageBudget(c, all);
@@ -395,7 +409,7 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
     const WarmStart from = startFrom(nf.schedule(sr.z), solved);
     rest.segment_rows.clear();
     if (rescreens < kMaxRescreens) {
-      const std::vector<char> near_solution = nearPathRows(set, solved, segments, nf.finalTime(sr.z), kScreenDistance);
+      const std::vector<char> near_solution = nearPathRows(set, solved, segments, nf.finalTime(sr.z), distance);
       for (std::size_t k = 0; k < near_solution.size(); ++k) screened.segment_rows[k] |= near_solution[k];
       if (!keepsEveryRow(screened.segment_rows)) rest.segment_rows = screened.segment_rows;
     }
@@ -607,13 +621,13 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   to.margins = false;
   to.path_row_stride = 1;  // the grid a plan is returned on: a row at every step
   // The polish of a converged solution moves it by its defects on this grid (~1e-3 scaled and
-  // less): a path constraint the solution keeps kScreenDistance from its bounds in a segment
+  // less): a path constraint the solution keeps screenDistance from its bounds in a segment
   // needs no rows there (the verifier checks every one at every step either way). A solution
   // accepted near feasible (up to kNearFeasibleViolation, ~1 km) may move as far: every row.
   const Trajectory seed = solved.nlp->trajectory(solved.solver.z);
   if (to.path_rows == PathRows::kEveryStep && solved.solver.converged())
     to.segment_rows = nearPathRows(PathConstraintSet(c.scenario, c.model), seed, solved.nlp->segments(),
-                                   solved.nlp->finalTime(solved.solver.z), kScreenDistance);
+                                   solved.nlp->finalTime(solved.solver.z), screenDistance(steps_per_interval));
   out.nlp = std::make_unique<MultipleShooting>(c.model, c.scenario, to);
   out.z = out.nlp->encode(solved.nlp->schedule(solved.solver.z), solved.nlp->finalTime(solved.solver.z), &seed);
   try {
