@@ -198,6 +198,38 @@ class ReproducePaper(unittest.TestCase):
             self.assertAlmostEqual(east[1], max(cols["east_m"]) / 1e3, places=1)
 
 
+class MidflightRequests(unittest.TestCase):
+    HEADER = ("time_s,speed_mps,gamma_rad,heading_rad,north_m,east_m,altitude_m,throttle,thrust_n,alpha_rad,"
+              "bank_rad,wind_north_mps,wind_east_mps")
+
+    def test_plans_a_request_from_each_state_inside_the_bounds(self):
+        # On the ground (no mid-flight state), 770 m up 4.6 km west (the jet x0.8 flight at 600 s),
+        # 190 km east (outside the airspace); the last row only ends the flight.
+        rows = ["0,8.184,0,4.712,0,0,0,0,0,0,0,0,0",
+                "600,10.2212,0.19,4.5324,-82.5,-4631.3,769.9,1,0,0,0,0,0",
+                "1200,10,0.1,4.7,0,190000,5000,1,0,0,0,0,0",
+                "1800,10,0.1,4.7,0,190000,6000,1,0,0,0,0,0"]
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "flown.csv")
+            with open(path, "w") as f:
+                f.write(self.HEADER + "\n" + "\n".join(rows) + "\n")
+            yaml_path = os.path.join(d, "requests.yaml")
+            script = os.path.join(ROOT, "scripts", "midflight_requests")
+            r = subprocess.run([PY, script, "--every-s", "600", "--first-s", "0", "--tail-s", "0", "--keep-yaml",
+                                yaml_path, path], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            table = [l for l in r.stdout.splitlines() if l.startswith("| flown_")]
+            self.assertEqual(len(table), 1, r.stdout)
+            self.assertTrue(table[0].startswith("| flown_600 | 0.8 | SUCCESS |"), r.stdout)
+            self.assertIn("1 of 1 planned and verified", r.stdout)
+            with open(yaml_path) as f:
+                text = f.read()
+            self.assertIn("gamma_deg: 9.99", text)  # 10.9 deg clamped inside the limit
+            bad = subprocess.run([PY, script, "--every-s", "0", path], capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0)
+            self.assertIn("--every-s", bad.stderr)
+
+
 SOUNDING = os.path.join(ROOT, "../shared/data/soundings/camborne-03808-2012-06-22-12Z.txt")
 
 

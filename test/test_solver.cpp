@@ -301,9 +301,10 @@ TEST(Planner, AReplanInAStrongerJetContinuesFromThePlansWind) {
 // Mid-flight replans into jets 30 % and 60 % stronger than their plan's, 5 km up, where the
 // airship can no longer stay inside the airspace's eastern bound: they fail, and fail the short
 // way (a replanning controller waits for them): the continuation from the plan's wind takes its
-// one step and does not halve it (x1.6: the step fails), and from the guess the requested grid is
-// not tried after a coarse solve that is no good start (x1.3), nor when the guess is too long for
-// a coarse solve (x1.6: it never arrives).
+// one step and does not halve it (x1.6: the step fails), and from the guess there is no wind
+// continuation (a cold request from the same state has one) and the requested grid is not tried
+// after a coarse solve that is no good start (x1.3), nor when the guess is too long for a coarse
+// solve (x1.6: it never arrives).
 TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
   const PlanResult& c2 = planFor("case2");
   ASSERT_TRUE(c2.success) << c2.message;
@@ -336,6 +337,7 @@ TEST(Planner, AReplanThatCannotCarryOverFailsWithoutTheLongWay) {
     if (!coarse || (coarse->status != "CONVERGED" && coarse->max_violation > 0.1))
       EXPECT_FALSE(has("solve")) << all.str();
     EXPECT_EQ(coarse != nullptr, scale == 1.3) << all.str();  // the two cases this checks
+    EXPECT_FALSE(has("wind_0")) << all.str();                 // from the guess the short way: no wind continuation
     EXPECT_NE(r.message.find("from the guess after the warm start failed"), std::string::npos) << r.message;
   }
 }
@@ -401,6 +403,28 @@ TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
     full = full || (st.name == "wind_1" && st.status == "CONVERGED");
   }
   EXPECT_TRUE(calm && full) << "planned without the continuation: the guess has improved, pick a harder station";
+}
+
+// A request from a state mid-flight with no plan to start from (case 2's station from 15.0 km
+// up, 70 km east, climbing at the gamma limit heading 225 deg: the jet x0.8 flight of
+// scripts/closed_loop at 7800 s): the guidance law's guess cannot start it, and the wind
+// continuation, from calm air up to the full jet stream, plans it (before, mid-flight requests had
+// no continuation and this one ended NOT_CONVERGED in 0.1 s).
+TEST(Planner, AMidFlightRequestTheGuessCannotStartPlansByWindContinuation) {
+  Scenario sc = test::scenarios().get("case2");
+  sc.boundary.initial << 9.9286, deg2rad(9.99), deg2rad(224.5302), 8972.46, 69773.30, 14971.13;
+  validateScenario(sc, test::defaultConfig());
+  const PlanResult r = planAscent(test::modelFor(sc), sc, test::planOptions());
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  EXPECT_TRUE(r.trajectory.states.front().isApprox(sc.boundary.initial));
+  const StageReport* coarse = findStage(r, "coarse");
+  ASSERT_NE(coarse, nullptr) << stagesSummary(r.stages);
+  EXPECT_NE(coarse->status, "CONVERGED") << "the guess started it: pick a harder state";
+  const StageReport* full = findStage(r, "wind_1");
+  ASSERT_NE(full, nullptr) << stagesSummary(r.stages);
+  EXPECT_EQ(full->status, "CONVERGED") << stagesSummary(r.stages);
 }
 
 // A station in the jet stream (`sweep --seed 3`'s station_jet_24: 17.2 km up, 29.8 km S, 47.7 km

@@ -110,6 +110,9 @@ struct PlanContext {
   const PlanOptions& options;
   Clock::time_point start;
   PlanResult& result;
+  /// A cold start after a replan's warm start failed (planAscent): mid-flight it takes the short
+  /// way, with no wind continuation (continuationApplies).
+  bool after_warm_start = false;
   double remaining() const { return options.max_time_s - secondsSince(start); }
   /// Whether a solve that ended with `status` was stopped by the plan's deadline (its time limit
   /// with less than 0.1 s of the plan left) rather than by its stage's own limit.
@@ -428,10 +431,13 @@ bool farFromFeasible(const PhaseResult& p) {
          (s == SolverStatus::kNumericalFailure && p.solver.max_violation > kInfeasibleViolation);
 }
 
-/// Whether the wind continuation applies: a request from the ground (within kGroundM of the
-/// lowest altitude; the guess's climb through the whole jet is what fails) in a wind (not calm
-/// air). A mid-flight replan from the guess that cannot start fails fast instead: the caller (a
-/// tracking controller) keeps its plan and asks again.
+/// Whether the wind continuation applies: a cold request in a wind (not calm air), from the
+/// ground (within kGroundM of the lowest altitude) or from a state mid-flight: where the guess's
+/// climb through the jet is what fails, calm air and then the wind scaled up plan (measured: a
+/// state 1.3 km up in case 2's jet, whose coarse solve from the guess fails, plans a 7.0 h ascent
+/// in 4.6 s; docs/BENCHMARKS.md "Mid-flight requests from the guess"). A replan whose warm start
+/// failed (PlanContext::after_warm_start) fails fast from the guess instead: its caller (a tracking
+/// controller) keeps its plan and asks again.
 constexpr double kGroundM = 100.0;
 bool fromGroundRequest(const Scenario& s) {
   return s.boundary.initial(kAltitude) <= s.bounds.altitude_min_m + kGroundM;
@@ -439,14 +445,15 @@ bool fromGroundRequest(const Scenario& s) {
 bool fromGround(const PlanContext& c) { return fromGroundRequest(c.scenario); }
 bool continuationApplies(const PlanContext& c) {
   const WindModelPtr& w = c.model.environment().wind;
-  return fromGround(c) && w && w->name() != "none" && c.optimizer.environment().wind;
+  return (fromGround(c) || !c.after_warm_start) && w && w->name() != "none" && c.optimizer.environment().wind;
 }
 
 /// Whether the requested grid from the guess is not worth trying after a coarse solve from it that
 /// is no good start: one that ended far from feasible with Ipopt unable to do better
-/// (farFromFeasible), or any mid-flight (no continuation follows there; measured in the closed
-/// loop's replans, docs/BENCHMARKS.md "Diverging solves": the requested grid from the guess after
-/// such a coarse solve converged in none of 139 requests, 5-10 s lost each time).
+/// (farFromFeasible), or any mid-flight where no continuation follows (a replan's after its warm
+/// start failed; measured in the closed loop's replans, docs/BENCHMARKS.md "Diverging solves": the
+/// requested grid from the guess after such a coarse solve converged in none of 139 requests,
+/// 5-10 s lost each time).
 bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
   return farFromFeasible(coarse) || !fromGround(c);
 }
@@ -866,10 +873,10 @@ struct PlanTrace {
 /// no wind continuation (its calm-air start would be the same as the guidance law's plan had). From
 /// `arriving` when given, a converged plan (verified or not) of the same request but for its arrival
 /// heading (planAscent): Ipopt's heading continuation carries it to the request's; SLSQP, which has
-/// no coarse stage, starts its one solve from it.
+/// no coarse stage, starts its one solve from it. `after_warm_start`: PlanContext's.
 PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
                     const InitialGuess* guess = nullptr, PlanTrace* trace = nullptr,
-                    const PlanResult* arriving = nullptr) {
+                    const PlanResult* arriving = nullptr, bool after_warm_start = false) {
   const auto t0 = Clock::now();
   PlanResult res;
   res.scenario = scenario;
@@ -898,7 +905,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
   const PlanOptions& o = keep_mesh ? on_mesh : opt;
   try {
     const AirshipDynamics optimizer = model.forOptimization();
-    PlanContext c{model, optimizer, scenario, o, t0, res};
+    PlanContext c{model, optimizer, scenario, o, t0, res, after_warm_start};
     std::unique_ptr<NlpSolver> solver = makeSolver(o.backend);
     WarmStart start;
     bool guess_arrived = true;
@@ -1275,7 +1282,7 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
     cold.warm_start.reset();
     cold.max_time_s = opt.max_time_s - r.solve_time_s;
     trace = PlanTrace{};
-    r = after(r, planOnce(model, scenario, cold, nullptr, &trace), "warm_",
+    r = after(r, planOnce(model, scenario, cold, nullptr, &trace, nullptr, true), "warm_",
               "from the guess after the warm start failed");
   }
   // A cold start from the ground that failed: again from each upwind guess (withUpwindGuesses),
