@@ -432,11 +432,11 @@ bool farFromFeasible(const PhaseResult& p) {
 }
 
 /// Whether the wind continuation applies: a cold request in a wind (not calm air), from the
-/// ground (within kGroundM of the lowest altitude) or from a state mid-flight: where the guess's
-/// climb through the jet is what fails, calm air and then the wind scaled up plan (measured: a
-/// state 1.3 km up in case 2's jet, whose coarse solve from the guess fails, plans a 7.0 h ascent
-/// in 4.6 s; docs/BENCHMARKS.md "Mid-flight requests from the guess"). A replan whose warm start
-/// failed (PlanContext::after_warm_start) fails fast from the guess instead: its caller (a tracking
+/// ground (within kGroundM of the lowest altitude) or from a state mid-flight. Where the guess is
+/// no start (its flight drifts with the jet), calm air and then the wind scaled up plan (measured
+/// on cold requests from flown states: 50 of 50 plan, 43 without it mid-flight; docs/BENCHMARKS.md
+/// "Mid-flight requests from the guess"). A replan whose warm start failed
+/// (PlanContext::after_warm_start) fails fast from the guess instead: its caller (a tracking
 /// controller) keeps its plan and asks again.
 constexpr double kGroundM = 100.0;
 bool fromGroundRequest(const Scenario& s) {
