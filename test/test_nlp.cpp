@@ -647,15 +647,15 @@ TEST(Backends, IpoptIgnoresAnOptionsFileInTheWorkingDirectory) {
   EXPECT_NEAR(r.z(0), 0.5, 1e-6);
 }
 
-// The options file named by kIpoptOptionsFileVariable is read after the planner's options and
-// overrides them (here: one iteration); a file that cannot be read, or an option Ipopt does not
-// know, ends the solve before any iteration instead of being ignored.
 // Unsets kIpoptOptionsFileVariable when it goes out of scope: the variable never outlives a test,
 // whatever the test asserts.
 struct UnsetIpoptOptionsFile {
   ~UnsetIpoptOptionsFile() { ::unsetenv(kIpoptOptionsFileVariable); }
 };
 
+// The options file named by kIpoptOptionsFileVariable is read after the planner's options and
+// overrides them (here: one iteration); a file that cannot be read, or an option Ipopt does not
+// know, ends the solve before any iteration instead of being ignored.
 TEST(Backends, IpoptReadsTheOptionsFileTheEnvironmentNames) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("ascent_ipopt_env_" + std::to_string(::getpid()));
