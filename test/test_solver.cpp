@@ -521,6 +521,36 @@ TEST(Planner, AStationNoGuessPlansIsPlannedArrivingIntoTheWindThenTurned) {
   EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
 }
 
+// A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
+// arriving at 142 deg, eta 100) that no start of its own plans (each converges to a 9-18 h plan
+// whose open-loop replay misses by 25-52 m): the station moved 10 m toward the launch point
+// plans, and from that plan the request itself plans, verified on its own station.
+TEST(Planner, AStationNoStartPlansIsPlannedFromTheStationTenMetresAway) {
+  const PlanResult r = planStation(test::scenarios().get("case4"), 22075.772794902325, 6436.0615142679162,
+                                   8837.0998090061767, 2.4751558685600754, 5.8216649177742754);
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  EXPECT_EQ(r.message.rfind("from a plan of the station moved 10 m toward the start", 0), 0u) << r.message;
+  // The request's own stages (direct_*), the displaced station's (displaced_*), then the
+  // request's solve on the requested grid from that plan (a warm start: no coarse stage).
+  const auto starts = [](const std::string& s, const char* p) { return s.rfind(p, 0) == 0; };
+  std::size_t k = 0;
+  for (; k < r.stages.size() && starts(r.stages[k].name, "direct_"); ++k) {
+  }
+  ASSERT_GT(k, 0u) << stagesSummary(r.stages);
+  ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
+  EXPECT_TRUE(starts(r.stages[k].name, "displaced_")) << stagesSummary(r.stages);
+  while (k < r.stages.size() && starts(r.stages[k].name, "displaced_")) ++k;
+  ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages[k].name, "solve") << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
+  // Verified against the request's station, not the displaced one.
+  const State& xf = r.trajectory.states.back();
+  EXPECT_LT(std::hypot(xf(kNorth) - 6436.0615142679162, xf(kEast) - 8837.0998090061767), 0.1);
+  EXPECT_LT(std::abs(xf(kAltitude) - 22075.772794902325), 0.1);
+}
+
 // A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose
 // coarse solve from the guess fails Ipopt's restoration with the exact Hessian: with no wind
 // continuation to follow, the coarse solve is tried again with the limited-memory Hessian, and the

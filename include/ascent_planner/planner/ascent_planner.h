@@ -128,11 +128,13 @@ struct StageReport {
   /// "coarse", "coarse_limited_memory" (its calm-air retry), "wind_<lambda>" (the wind
   /// continuation; "wind_0_limited_memory" its calm-air retry), "solve_screened" (a requested
   /// grid's solve with rows left out, solved again), "solve", "refine"; "warm_" first on a failed
-  /// warm start, "direct_" on a failed plan that an upwind guess or the heading continuation
-  /// planned again, "upwind_" on an upwind guess's failed or cancelled plan, "into_wind_" on the
-  /// plan arriving into the wind that the heading continuation starts from, "heading_<lambda>" (the
-  /// heading continuation: the arrival heading turned from into the wind, lambda = 0, to the
-  /// request's, 1) and "heading_" first on the stages after it when it did not plan (planAscent)
+  /// warm start, "direct_" on a failed plan that an upwind guess, the heading continuation or the
+  /// displaced station planned again, "upwind_" on an upwind guess's failed or cancelled plan,
+  /// "into_wind_" on the plan arriving into the wind that the heading continuation starts from,
+  /// "heading_<lambda>" (the heading continuation: the arrival heading turned from into the wind,
+  /// lambda = 0, to the request's, 1), "heading_" first on the stages after it when it did not
+  /// plan, "displaced_" on the plan of the station moved 10 m toward the start and
+  /// "from_displaced_" on the request's failed solve from that plan (planAscent)
   std::string name;
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason
@@ -177,7 +179,9 @@ struct PlanResult {
 /// Plans the ascent. Never throws for a bad request: failures come back with success = false, a
 /// status and a message. A request from the ground whose plan fails (not converged, or not
 /// reproduced by the verifier) with time left is planned again from each of its upwindGuesses in
-/// turn, until one plans (docs/RESULTS.md "How the planner gets there", 6).
+/// turn, until one plans (docs/RESULTS.md "How the planner gets there", 6), then arriving into the
+/// wind at the station and turned to the request's heading (7), then, from each of those starts, for
+/// the station moved 10 m toward the start, whose plan is the warm start of the request itself (8).
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& options);
 
 /// The warm start of a replan from `from` (e.g. the state a tracking controller reports): the

@@ -1272,8 +1272,12 @@ PlanResult fromIntoWindArrival(const AirshipDynamics& model, const Scenario& sce
   return r;
 }
 
-PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
-  PlanTrace trace;
+namespace {
+/// planAscent's starts, one after the other while they fail in time: the guess (and, for a replan,
+/// the warm start), the upwind guesses, the plan arriving into the wind. `trace`: whether the wind
+/// continuation could not plan even in calm air (the request's bounds, not the jet, are what fails).
+PlanResult planFromEachStart(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                             PlanTrace& trace) {
   PlanResult r = planOnce(model, scenario, opt, nullptr, &trace);
   // A warm start that led nowhere (an old plan in a wind that has changed, from a state far off
   // it) is no reason to fail: the cold start from the guidance law gets the time that is left.
@@ -1294,6 +1298,62 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
   r = withUpwindGuesses(model, scenario, opt, std::move(r));
   if (!failedInTime(r, opt, false)) return r;
   return fromIntoWindArrival(model, scenario, opt, std::move(r));
+}
+
+/// How far (m) fromDisplacedStation moves the station, toward the start.
+constexpr double kStationDisplacementM = 10.0;
+
+/// `r`, a cold plan from the ground that failed from every start of planFromEachStart, planned
+/// again in the time left for the station moved kStationDisplacementM toward the start (inside
+/// the airspace when both are), from each of those starts; a plan of it is then the warm start of
+/// the request itself (a replan's solve on the requested grid) and verified against the request.
+/// The solver's path to a plan in the jet stream depends on its start in every digit: a station
+/// a few metres away is another path, not another problem (docs/BENCHMARKS.md "A station ten
+/// metres away"). Its stages follow `r`'s with a `displaced_` prefix; the request's solve from
+/// it keeps its names when it plans (the stages before it then prefixed `direct_`), else follows
+/// them with a `from_displaced_` prefix.
+PlanResult fromDisplacedStation(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                                PlanResult r) {
+  const BoundaryConditions& bc = scenario.boundary;
+  const Eigen::Vector3d station(bc.target_north_m, bc.target_east_m, bc.target_altitude_m);
+  const Eigen::Vector3d start(bc.initial(kNorth), bc.initial(kEast), bc.initial(kAltitude));
+  if ((start - station).norm() <= kStationDisplacementM) return r;
+  const Eigen::Vector3d moved = station + kStationDisplacementM * (start - station).normalized();
+  Scenario displaced = scenario;
+  displaced.boundary.target_north_m = moved(0);
+  displaced.boundary.target_east_m = moved(1);
+  displaced.boundary.target_altitude_m = moved(2);
+  PlanOptions cold = opt;
+  cold.max_time_s = opt.max_time_s - r.solve_time_s;
+  PlanTrace trace;
+  PlanResult d = planFromEachStart(model, displaced, cold, trace);
+  cold.max_time_s -= d.solve_time_s;
+  std::optional<PlanResult> p;
+  if (d.success && cold.max_time_s > 1.0) {
+    cold.warm_start = shiftedWarmStart(d, bc.initial);
+    if (cold.warm_start) p = planOnce(model, scenario, cold);
+  }
+  std::ostringstream moved_by;
+  moved_by << "the station moved " << kStationDisplacementM << " m toward the start";
+  if (p && p->success) {
+    for (StageReport& st : r.stages) st.name = "direct_" + st.name;
+    appendStages(r, d, "displaced_");
+    return after(r, std::move(*p), "",
+                 "from a plan of " + moved_by.str() + ", after every start of the request's own failed");
+  }
+  appendFailed(r, d, "displaced_", moved_by.str());
+  if (p) appendFailed(r, *p, "from_displaced_", "the request from its plan");
+  return r;
+}
+}  // namespace
+
+PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+  PlanTrace trace;
+  PlanResult r = planFromEachStart(model, scenario, opt, trace);
+  // A request from the ground that failed from every start: once more for a station 10 m away.
+  // Not a replan (its controller keeps its plan and asks again), nor where even calm air failed.
+  if (opt.warm_start || !failedInTime(r, opt, false) || !fromGroundRequest(scenario) || trace.calm_air_failed) return r;
+  return fromDisplacedStation(model, scenario, opt, std::move(r));
 }
 
 std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from, bool keep_mesh) {
