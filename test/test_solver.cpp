@@ -522,9 +522,10 @@ TEST(Planner, AStationNoGuessPlansIsPlannedArrivingIntoTheWindThenTurned) {
 }
 
 // A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
-// arriving at 142 deg, eta 100) that no start of its own plans (each converges to a 9-18 h plan
-// whose open-loop replay misses by 25-52 m): the station moved 10 m toward the launch point
-// plans, and from that plan the request itself plans, verified on its own station.
+// arriving at 142 deg, eta 100) that no start of its own plans (from the guess, and turned from
+// the plan arriving into the wind, Ipopt converges to plans whose replay misses by 25-52 m): the
+// station moved 10 m toward the launch point plans, and from that plan the request itself plans,
+// verified on its own station.
 TEST(Planner, AStationNoStartPlansIsPlannedFromTheStationTenMetresAway) {
   const PlanResult r = planStation(test::scenarios().get("case4"), 22075.772794902325, 6436.0615142679162,
                                    8837.0998090061767, 2.4751558685600754, 5.8216649177742754);
