@@ -681,11 +681,10 @@ TEST(Backends, IpoptReadsTheOptionsFileTheEnvironmentNames) {
   EXPECT_EQ(plain.status, SolverStatus::kConverged) << plain.detail;
 }
 
-// A warm start from a neighbouring problem's solution (a continuation step) restarts Ipopt's
-// barrier at kNeighbourBarrier and lowers it monotonically; a warm start near this problem's own
-// solution keeps Ipopt's adaptive barrier from 1e-6. Read from Ipopt's iteration log (its lg(mu)
-// column), which the options file writes to a file.
-TEST(Backends, IpoptRestartsTheBarrierOfANeighbouringStart) {
+namespace {
+// lg(mu) of Ipopt's iterations 0, 1, ... of a solve of Toy from `z0` with `o`, read from Ipopt's
+// iteration log, which an options file named by kIpoptOptionsFileVariable writes to a file.
+std::vector<double> barriersOfToySolve(const SolverOptions& o, const Eigen::Vector2d& z0) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("ascent_ipopt_mu_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -693,24 +692,33 @@ TEST(Backends, IpoptRestartsTheBarrierOfANeighbouringStart) {
   std::ofstream(dir / "log.opt") << "output_file " << log.string() << "\nfile_print_level 5\n";
   const UnsetIpoptOptionsFile unset;
   ::setenv(kIpoptOptionsFileVariable, (dir / "log.opt").c_str(), 1);
-  const auto barriers = [&](bool neighbour) {  // lg(mu) of iterations 0, 1, ...
-    Toy toy;
+  Toy toy;
+  const SolverResult r = makeSolver(SolverBackend::kIpopt)->solve(toy, z0, o);
+  EXPECT_EQ(r.status, SolverStatus::kConverged) << r.detail;
+  EXPECT_NEAR(r.z(0), 0.5, 1e-6);
+  std::vector<double> lg_mu;
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string iter, objective, inf_pr, inf_du, mu;
+    if (row >> iter >> objective >> inf_pr >> inf_du >> mu && iter == std::to_string(lg_mu.size()))
+      lg_mu.push_back(std::stod(mu));
+  }
+  fs::remove_all(dir);
+  return lg_mu;
+}
+}  // namespace
+
+// A warm start from a neighbouring problem's solution (a continuation step) restarts Ipopt's
+// barrier at kNeighbourBarrier and lowers it monotonically; a warm start near this problem's own
+// solution keeps Ipopt's adaptive barrier from 1e-6.
+TEST(Backends, IpoptRestartsTheBarrierOfANeighbouringStart) {
+  const auto barriers = [&](bool neighbour) {
     SolverOptions o;
     o.warm_start = true;
     o.warm_from_neighbour = neighbour;
-    const SolverResult r = makeSolver(SolverBackend::kIpopt)->solve(toy, Eigen::Vector2d(0.6, 1.4), o);
-    EXPECT_EQ(r.status, SolverStatus::kConverged) << r.detail;
-    EXPECT_NEAR(r.z(0), 0.5, 1e-6);
-    std::vector<double> lg_mu;
-    std::ifstream in(log);
-    std::string line;
-    while (std::getline(in, line)) {
-      std::istringstream row(line);
-      std::string iter, objective, inf_pr, inf_du, mu;
-      if (row >> iter >> objective >> inf_pr >> inf_du >> mu && iter == std::to_string(lg_mu.size()))
-        lg_mu.push_back(std::stod(mu));
-    }
-    return lg_mu;
+    return barriersOfToySolve(o, Eigen::Vector2d(0.6, 1.4));
   };
   const std::vector<double> neighbour = barriers(true);
   ASSERT_GE(neighbour.size(), 2u);
@@ -719,7 +727,34 @@ TEST(Backends, IpoptRestartsTheBarrierOfANeighbouringStart) {
   const std::vector<double> near = barriers(false);
   ASSERT_GE(near.size(), 2u);
   EXPECT_LT(near[1], -5.5);  // adaptive, from mu_init 1e-6
-  fs::remove_all(dir);
+}
+
+// A cold solve with SolverOptions::monotone_barrier follows Ipopt's monotone rule from its mu_init
+// 0.1: the barrier held until its subproblem is solved, then mu <- min(0.2 mu, mu^1.5). Ipopt's
+// adaptive rule (the default) picks its own values from the first iterations on.
+TEST(Backends, IpoptLowersTheBarrierMonotonicallyWhenAsked) {
+  const auto followsMonotoneRule = [](const std::vector<double>& lg_mu) {
+    // The rule's values from 0.1 down to the floor, tol / (barrier_tol_factor + 1) = 1e-8 / 11.
+    std::vector<double> rule{-1.0};
+    for (double mu = 0.1; mu > 1e-8 / 11.0;) {
+      mu = std::max(1e-8 / 11.0, std::min(0.2 * mu, std::pow(mu, 1.5)));
+      rule.push_back(std::log10(mu));
+    }
+    // Ipopt prints lg(mu) to one decimal; it may lower the barrier more than once an iteration.
+    std::size_t j = 0;
+    for (double v : lg_mu) {
+      while (j < rule.size() && std::abs(v - rule[j]) > 0.051) ++j;
+      if (j == rule.size()) return false;
+    }
+    return !lg_mu.empty();
+  };
+  SolverOptions o;
+  o.monotone_barrier = true;
+  const std::vector<double> monotone = barriersOfToySolve(o, Eigen::Vector2d(3, -1));
+  ASSERT_GE(monotone.size(), 3u);
+  EXPECT_TRUE(followsMonotoneRule(monotone)) << ::testing::PrintToString(monotone);
+  const std::vector<double> adaptive = barriersOfToySolve(SolverOptions(), Eigen::Vector2d(3, -1));
+  EXPECT_FALSE(followsMonotoneRule(adaptive)) << ::testing::PrintToString(adaptive);
 }
 
 // MUMPS' SCOTCH ordering runs on one thread (ipopt_solver.cpp): with a thread per core, how the

@@ -572,6 +572,27 @@ TEST(Planner, ACalmAirStationWhoseCoarseSolveFailsPlansWithTheLimitedMemoryHessi
   EXPECT_EQ(names[1], "coarse_limited_memory") << "the first coarse solve planned: pick a harder station";
 }
 
+// A calm-air station (`sweep --seed 9`'s station_calm_15: 19.1 km up, 2.3 km N, 40.4 km E,
+// arriving at 3 deg) whose coarse solve from the guess diverges with Ipopt's adaptive barrier,
+// with the exact Hessian and with the limited-memory one: with the barrier lowered monotonically
+// (`coarse_monotone`) it converges, and the request plans.
+TEST(Planner, ACalmAirStationWhoseCoarseSolvesDivergePlansWithAMonotoneBarrier) {
+  const PlanResult r = planStation(test::scenarios().get("case1"), 19143.576321618792, 2341.6757141030976,
+                                   40362.207021114358, 0.051176820625998994, 2.1178329007559094);
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  std::vector<std::string> names;
+  for (const StageReport& st : r.stages) names.push_back(st.name);
+  ASSERT_GE(names.size(), 4u) << stagesSummary(r.stages);
+  EXPECT_EQ(names[0], "coarse");
+  EXPECT_EQ(names[1], "coarse_limited_memory") << "the first coarse solve planned: pick a harder station";
+  EXPECT_NE(r.stages[1].status, "CONVERGED") << stagesSummary(r.stages);
+  EXPECT_EQ(names[2], "coarse_monotone") << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages[2].status, "CONVERGED") << stagesSummary(r.stages);
+  EXPECT_EQ(names[3], "solve") << stagesSummary(r.stages);
+}
+
 // Infeasible requests fail fast with a reason, never with success.
 TEST(Planner, AnEasternBoundOfFiveKilometresInTheJetStreamFailsFast) {
   Scenario sc = test::scenarios().get("case2");

@@ -77,6 +77,11 @@ struct SolverOptions {
   /// start near the problem's own solution (docs/BENCHMARKS.md "The barrier of a continuation
   /// step").
   bool warm_from_neighbour = false;
+  /// Ipopt only, without warm_start: the barrier parameter falls monotonically (Fiacco-McCormick)
+  /// from Ipopt's own mu_init 0.1 instead of following Ipopt's adaptive rule, whose first
+  /// iterations far from feasible can pick a tiny barrier and then diverge (the planner's last
+  /// retry of a cold solve, docs/BENCHMARKS.md "A monotone barrier for a cold start that diverges").
+  bool monotone_barrier = false;
   /// Ipopt only: MUMPS' relative pivot tolerance (0: Ipopt's own, 1e-6). Ipopt raises it itself,
   /// up to its mumps_pivtolmax, when a factorization is not accurate enough.
   double pivot_tolerance = 0.0;

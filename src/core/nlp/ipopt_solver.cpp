@@ -349,6 +349,7 @@ SolverResult IpoptSolver::solve(NlpProblem& problem, const Eigen::VectorXd& z0, 
   // in ~3 s instead of 17-180 s; 1e4 also gave up on feasible requests).
   app->Options()->SetNumericValue("max_hessian_perturbation", 1e8);
   app->Options()->SetStringValue("hessian_approximation", exact ? "exact" : "limited-memory");
+  if (options.monotone_barrier && !options.warm_start) app->Options()->SetStringValue("mu_strategy", "monotone");
   if (options.warm_start) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
     app->Options()->SetNumericValue("mu_init", 1e-6);

@@ -221,8 +221,11 @@ struct StageLimits {
   bool start_only = false;
   /// A solve from a start with the exact Hessian that ends as no good start (goodStart) is tried
   /// once more, from the same start, with the limited-memory Hessian, whose positive-definite
-  /// approximation steps more safely far from feasible; its stage is `<name>_limited_memory`, with
-  /// limits of its own, and its result is the stage's when it is a good start (or was stopped).
+  /// approximation steps more safely far from feasible (stage `<name>_limited_memory`); if that
+  /// ends no good start either and the first solve was cold, once more with the exact Hessian and
+  /// the barrier lowered monotonically from Ipopt's 0.1 (SolverOptions::monotone_barrier, stage
+  /// `<name>_monotone`). Each with limits of its own; a retry's result is the stage's when it is a
+  /// good start (or was stopped).
   bool limited_memory_retry = false;
   /// The start is the solution of a neighbouring problem (a continuation step from the last
   /// lambda's): SolverOptions::warm_from_neighbour.
@@ -316,14 +319,24 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   };
   if (limits.limited_memory_retry && so.exact_hessian && c.options.backend == SolverBackend::kIpopt &&
       !goodStart(out) && !stopped(out)) {
-    PhaseResult again;
-    again.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario, to);
-    so.exact_hessian = false;
-    so.stage = name + "_limited_memory";
-    so.max_time_s = std::max(0.05, c.remaining());
-    again.solver = solver.solve(*again.nlp, z0, so);
-    report(c, so.stage, *again.nlp, again.solver);
-    if (goodStart(again) || stopped(again)) return again;
+    // The same solve from the same start, with other options; its stage `name` + `suffix`.
+    const auto retry = [&](bool exact_hessian, bool monotone_barrier, const char* suffix) {
+      PhaseResult again;
+      again.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario, to);
+      so.exact_hessian = exact_hessian;
+      so.monotone_barrier = monotone_barrier;
+      so.stage = name + suffix;
+      so.max_time_s = std::max(0.05, c.remaining());
+      again.solver = solver.solve(*again.nlp, z0, so);
+      report(c, so.stage, *again.nlp, again.solver);
+      return again;
+    };
+    PhaseResult limited_memory = retry(false, false, "_limited_memory");
+    if (goodStart(limited_memory) || stopped(limited_memory)) return limited_memory;
+    if (!so.warm_start) {
+      PhaseResult monotone = retry(true, true, "_monotone");
+      if (goodStart(monotone) || stopped(monotone)) return monotone;
+    }
   }
   return out;
 }
