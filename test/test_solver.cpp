@@ -56,6 +56,16 @@ const StageReport* findStage(const PlanResult& r, const std::string& name) {
   return it == r.stages.end() ? nullptr : &*it;
 }
 
+/// The names of `r`'s stages, in order.
+std::vector<std::string> stageNames(const PlanResult& r) {
+  std::vector<std::string> names;
+  for (const StageReport& st : r.stages) names.push_back(st.name);
+  return names;
+}
+
+/// Whether `s` begins with `prefix` (a stage name with its prefix: direct_, into_wind_, ...).
+bool startsWith(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
 }  // namespace
 
 // Each of Table 3's cases from a cold start: verified to the paper's tolerances on the returned
@@ -486,8 +496,7 @@ TEST(Planner, AContinuationWhoseCalmAirSolveFailsStartsFromTheLimitedMemoryOne) 
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
-  std::vector<std::string> names;
-  for (const StageReport& st : r.stages) names.push_back(st.name);
+  const std::vector<std::string> names = stageNames(r);
   ASSERT_GE(names.size(), 3u) << stagesSummary(r.stages);
   EXPECT_EQ(names[0], "wind_0") << "the calm-air solve planned: pick a harder station";
   EXPECT_EQ(names[1], "wind_0_limited_memory") << stagesSummary(r.stages);
@@ -506,16 +515,16 @@ TEST(Planner, AStationNoGuessPlansIsPlannedArrivingIntoTheWindThenTurned) {
   expectFinerReplayOnTarget(r);
   EXPECT_EQ(r.message.rfind("from a plan arriving into the wind (", 0), 0u) << r.message;
   // direct_* (and upwind_*), then into_wind_*, then heading_0 ... heading_1, then the requested grid.
-  const auto starts = [](const std::string& s, const char* p) { return s.rfind(p, 0) == 0; };
   std::size_t k = 0;
-  for (; k < r.stages.size() && !starts(r.stages[k].name, "into_wind_"); ++k)
-    EXPECT_TRUE(starts(r.stages[k].name, "direct_") || starts(r.stages[k].name, "upwind_")) << stagesSummary(r.stages);
+  for (; k < r.stages.size() && !startsWith(r.stages[k].name, "into_wind_"); ++k)
+    EXPECT_TRUE(startsWith(r.stages[k].name, "direct_") || startsWith(r.stages[k].name, "upwind_"))
+        << stagesSummary(r.stages);
   ASSERT_GT(k, 0u) << stagesSummary(r.stages);
-  while (k < r.stages.size() && starts(r.stages[k].name, "into_wind_")) ++k;
+  while (k < r.stages.size() && startsWith(r.stages[k].name, "into_wind_")) ++k;
   ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
   EXPECT_EQ(r.stages[k].name, "heading_0") << stagesSummary(r.stages);
   std::size_t last_heading = k;
-  while (last_heading + 1 < r.stages.size() && starts(r.stages[last_heading + 1].name, "heading_")) ++last_heading;
+  while (last_heading + 1 < r.stages.size() && startsWith(r.stages[last_heading + 1].name, "heading_")) ++last_heading;
   EXPECT_EQ(r.stages[last_heading].name, "heading_1") << stagesSummary(r.stages);
   EXPECT_EQ(r.stages[last_heading].status, "CONVERGED") << stagesSummary(r.stages);
   EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
@@ -535,14 +544,13 @@ TEST(Planner, AStationNoStartPlansIsPlannedFromTheStationTenMetresAway) {
   EXPECT_EQ(r.message.rfind("from a plan of the station moved 10 m toward the start", 0), 0u) << r.message;
   // The request's own stages (direct_*), the displaced station's (displaced_*), then the
   // request's solve on the requested grid from that plan (a warm start: no coarse stage).
-  const auto starts = [](const std::string& s, const char* p) { return s.rfind(p, 0) == 0; };
   std::size_t k = 0;
-  for (; k < r.stages.size() && starts(r.stages[k].name, "direct_"); ++k) {
+  for (; k < r.stages.size() && startsWith(r.stages[k].name, "direct_"); ++k) {
   }
   ASSERT_GT(k, 0u) << stagesSummary(r.stages);
   ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
-  EXPECT_TRUE(starts(r.stages[k].name, "displaced_")) << stagesSummary(r.stages);
-  while (k < r.stages.size() && starts(r.stages[k].name, "displaced_")) ++k;
+  EXPECT_TRUE(startsWith(r.stages[k].name, "displaced_")) << stagesSummary(r.stages);
+  while (k < r.stages.size() && startsWith(r.stages[k].name, "displaced_")) ++k;
   ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
   EXPECT_EQ(r.stages[k].name, "solve") << stagesSummary(r.stages);
   EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
@@ -565,8 +573,7 @@ TEST(Planner, ACalmAirStationWhoseCoarseSolveFailsPlansWithTheLimitedMemoryHessi
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
-  std::vector<std::string> names;
-  for (const StageReport& st : r.stages) names.push_back(st.name);
+  const std::vector<std::string> names = stageNames(r);
   ASSERT_GE(names.size(), 3u);
   EXPECT_EQ(names[0], "coarse");
   EXPECT_EQ(names[1], "coarse_limited_memory") << "the first coarse solve planned: pick a harder station";
@@ -582,8 +589,7 @@ TEST(Planner, ACalmAirStationWhoseCoarseSolvesDivergePlansWithAMonotoneBarrier) 
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
-  std::vector<std::string> names;
-  for (const StageReport& st : r.stages) names.push_back(st.name);
+  const std::vector<std::string> names = stageNames(r);
   ASSERT_GE(names.size(), 4u) << stagesSummary(r.stages);
   EXPECT_EQ(names[0], "coarse");
   EXPECT_EQ(names[1], "coarse_limited_memory") << "the first coarse solve planned: pick a harder station";
