@@ -530,34 +530,59 @@ TEST(Planner, AStationNoGuessPlansIsPlannedArrivingIntoTheWindThenTurned) {
   EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
 }
 
-// A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
-// arriving at 142 deg, eta 100) that no start of its own plans (from the guess, and turned from
-// the plan arriving into the wind, Ipopt converges to plans whose replay misses by 25-52 m): the
-// station moved 10 m toward the launch point plans, and from that plan the request itself plans,
-// verified on its own station.
-TEST(Planner, AStationNoStartPlansIsPlannedFromTheStationTenMetresAway) {
-  const PlanResult r = planStation(test::scenarios().get("case4"), 22075.772794902325, 6436.0615142679162,
-                                   8837.0998090061767, 2.4751558685600754, 5.8216649177742754);
-  ASSERT_TRUE(r.success) << r.message;
-  expectPapersTolerances(r.verification);
-  expectFinerReplayOnTarget(r);
-  EXPECT_EQ(r.message.rfind("from a plan of the station moved 10 m toward the start", 0), 0u) << r.message;
-  // The request's own stages (direct_*), the displaced station's (displaced_*), then the
-  // request's solve on the requested grid from that plan (a warm start: no coarse stage).
+// The stages of `r`, a plan made from a related request's plan (fromRelatedRequest): the
+// request's own stages (direct_*), the related request's (`prefix`*), then the request's solve on
+// the requested grid from that plan (a warm start: no coarse stage; `solve_screened` first when
+// the screened rows did not hold), verified on the request's own station.
+void expectPlannedFromRelatedRequest(const PlanResult& r, const char* prefix, double altitude_m, double north_m,
+                                     double east_m) {
   std::size_t k = 0;
   for (; k < r.stages.size() && startsWith(r.stages[k].name, "direct_"); ++k) {
   }
   ASSERT_GT(k, 0u) << stagesSummary(r.stages);
   ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
-  EXPECT_TRUE(startsWith(r.stages[k].name, "displaced_")) << stagesSummary(r.stages);
-  while (k < r.stages.size() && startsWith(r.stages[k].name, "displaced_")) ++k;
+  EXPECT_TRUE(startsWith(r.stages[k].name, prefix)) << stagesSummary(r.stages);
+  while (k < r.stages.size() && startsWith(r.stages[k].name, prefix)) ++k;
   ASSERT_LT(k, r.stages.size()) << stagesSummary(r.stages);
-  EXPECT_EQ(r.stages[k].name, "solve") << stagesSummary(r.stages);
+  EXPECT_TRUE(r.stages[k].name == "solve" || r.stages[k].name == "solve_screened") << stagesSummary(r.stages);
   EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
-  // Verified against the request's station, not the displaced one.
   const State& xf = r.trajectory.states.back();
-  EXPECT_LT(std::hypot(xf(kNorth) - 6436.0615142679162, xf(kEast) - 8837.0998090061767), 0.1);
-  EXPECT_LT(std::abs(xf(kAltitude) - 22075.772794902325), 0.1);
+  EXPECT_LT(std::hypot(xf(kNorth) - north_m, xf(kEast) - east_m), 0.1);
+  EXPECT_LT(std::abs(xf(kAltitude) - altitude_m), 0.1);
+}
+
+// A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
+// arriving at 142 deg, eta 100) that no start of its own plans (from the guess, and turned from
+// the plan arriving into the wind, Ipopt converges to plans whose replay misses by 25-52 m): its
+// minimum-time twin (eta 0) plans, and from that plan the request itself plans, at its own cost.
+TEST(Planner, AnEnergyWeightedRequestNoStartPlansIsPlannedFromItsMinimumTimeTwin) {
+  const Scenario sc = test::scenarios().get("case4");
+  ASSERT_GT(sc.eta, 0.0);
+  const PlanResult r = planStation(sc, 22075.772794902325, 6436.0615142679162, 8837.0998090061767, 2.4751558685600754,
+                                   5.8216649177742754);
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  EXPECT_EQ(r.message.rfind("from a plan of the request with no energy term (eta = 0)", 0), 0u) << r.message;
+  expectPlannedFromRelatedRequest(r, "min_time_", 22075.772794902325, 6436.0615142679162, 8837.0998090061767);
+  // The plan is the request's: its cost weighs the energy (J = xi t_f + eta E, Eq. 23).
+  EXPECT_NEAR(r.cost, sc.xi * r.final_time_s + sc.eta * r.energy, 1e-6 * r.cost);
+}
+
+// A jet-stream station (`sweep --seed 8`'s station_jet_0: 15.1 km up, 31.3 km S, 14.7 km W,
+// arriving at 294 deg, minimum time) that no start of its own plans: the station moved 10 m
+// toward the launch point plans, and from that plan the request itself plans, verified on its own
+// station.
+TEST(Planner, AStationNoStartPlansIsPlannedFromTheStationTenMetresAway) {
+  const PlanResult r = planStation(test::scenarios().get("case2"), 15088.915506142061, -31267.251391842758,
+                                   -14697.962844673697, 5.1299775468754971, 2.6537083963240331);
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  EXPECT_EQ(r.message.rfind("from a plan of the station moved 10 m toward the start", 0), 0u) << r.message;
+  expectPlannedFromRelatedRequest(r, "displaced_", 15088.915506142061, -31267.251391842758, -14697.962844673697);
+  // Minimum time already: no twin to plan first.
+  for (const StageReport& st : r.stages) EXPECT_EQ(st.name.find("min_time_"), std::string::npos) << st.name;
 }
 
 // A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose

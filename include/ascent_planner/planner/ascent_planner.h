@@ -133,9 +133,10 @@ struct StageReport {
   /// "upwind_" on an upwind guess's failed or cancelled plan, "into_wind_" on the plan arriving
   /// into the wind that the heading continuation starts from, "heading_<lambda>" (the heading
   /// continuation: the arrival heading turned from into the wind, lambda = 0, to the request's, 1),
-  /// "heading_" first on the stages after it when it did not plan, "displaced_" on the plan of the
-  /// station moved 10 m toward the start and "from_displaced_" on the request's failed solve from
-  /// that plan (planAscent)
+  /// "heading_" first on the stages after it when it did not plan, "min_time_" on the plan of the
+  /// request's minimum-time twin (eta = 0), "displaced_" on the plan of the station moved 10 m
+  /// toward the start, and "from_min_time_" / "from_displaced_" on the request's failed solve from
+  /// such a plan (planAscent)
   std::string name;
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason
@@ -181,8 +182,9 @@ struct PlanResult {
 /// status and a message. A request from the ground whose plan fails (not converged, or not
 /// reproduced by the verifier) with time left is planned again from each of its upwindGuesses in
 /// turn, until one plans (docs/RESULTS.md "How the planner gets there", 6), then arriving into the
-/// wind at the station and turned to the request's heading (7), then, from each of those starts, for
-/// the station moved 10 m toward the start, whose plan is the warm start of the request itself (8).
+/// wind at the station and turned to the request's heading (7), then, from each of those starts,
+/// for its minimum-time twin when it weighs the control energy (8), then for the station moved 10 m
+/// toward the start (9), either plan the warm start of the request itself.
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& options);
 
 /// The warm start of a replan from `from` (e.g. the state a tracking controller reports): the

@@ -1313,18 +1313,43 @@ PlanResult planFromEachStart(const AirshipDynamics& model, const Scenario& scena
   return fromIntoWindArrival(model, scenario, opt, std::move(r));
 }
 
+/// `r`, a cold plan from the ground that failed from every start of planFromEachStart, planned
+/// again in the time left as `related`, a request whose plan is a start for this one, from each of
+/// those starts; a plan of it is then the warm start of the request itself (a replan's solve on the
+/// requested grid) and verified against the request. Its stages follow `r`'s with `prefix`; the
+/// request's solve from it keeps its names when it plans (the stages before it then prefixed
+/// `direct_`), else follows them with a `from_` + `prefix` prefix. `what` names `related` in the
+/// message.
+PlanResult fromRelatedRequest(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                              PlanResult r, const Scenario& related, const std::string& prefix,
+                              const std::string& what) {
+  PlanOptions cold = opt;
+  cold.max_time_s = opt.max_time_s - r.solve_time_s;
+  PlanTrace trace;
+  PlanResult d = planFromEachStart(model, related, cold, trace);
+  cold.max_time_s -= d.solve_time_s;
+  std::optional<PlanResult> p;
+  if (d.success && cold.max_time_s > 1.0) {
+    cold.warm_start = shiftedWarmStart(d, scenario.boundary.initial);
+    if (cold.warm_start) p = planOnce(model, scenario, cold);
+  }
+  if (p && p->success) {
+    for (StageReport& st : r.stages) st.name = "direct_" + st.name;
+    appendStages(r, d, prefix);
+    return after(r, std::move(*p), "", "from a plan of " + what + ", after every start of the request's own failed");
+  }
+  appendFailed(r, d, prefix, what);
+  if (p) appendFailed(r, *p, "from_" + prefix, "the request from its plan");
+  return r;
+}
+
 /// How far (m) fromDisplacedStation moves the station, toward the start.
 constexpr double kStationDisplacementM = 10.0;
 
-/// `r`, a cold plan from the ground that failed from every start of planFromEachStart, planned
-/// again in the time left for the station moved kStationDisplacementM toward the start (inside
-/// the airspace when both are), from each of those starts; a plan of it is then the warm start of
-/// the request itself (a replan's solve on the requested grid) and verified against the request.
-/// The solver's path to a plan in the jet stream depends on its start in every digit: a station
-/// a few metres away is another path, not another problem (docs/BENCHMARKS.md "A station ten
-/// metres away"). Its stages follow `r`'s with a `displaced_` prefix; the request's solve from
-/// it keeps its names when it plans (the stages before it then prefixed `direct_`), else follows
-/// them with a `from_displaced_` prefix.
+/// fromRelatedRequest for the station moved kStationDisplacementM toward the start (inside the
+/// airspace when both are), prefix `displaced_`. The solver's path to a plan in the jet stream
+/// depends on its start in every digit: a station a few metres away is another path, not another
+/// problem (docs/BENCHMARKS.md "A station ten metres away").
 PlanResult fromDisplacedStation(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
                                 PlanResult r) {
   const BoundaryConditions& bc = scenario.boundary;
@@ -1336,36 +1361,36 @@ PlanResult fromDisplacedStation(const AirshipDynamics& model, const Scenario& sc
   displaced.boundary.target_north_m = moved(0);
   displaced.boundary.target_east_m = moved(1);
   displaced.boundary.target_altitude_m = moved(2);
-  PlanOptions cold = opt;
-  cold.max_time_s = opt.max_time_s - r.solve_time_s;
-  PlanTrace trace;
-  PlanResult d = planFromEachStart(model, displaced, cold, trace);
-  cold.max_time_s -= d.solve_time_s;
-  std::optional<PlanResult> p;
-  if (d.success && cold.max_time_s > 1.0) {
-    cold.warm_start = shiftedWarmStart(d, bc.initial);
-    if (cold.warm_start) p = planOnce(model, scenario, cold);
-  }
-  std::ostringstream moved_by;
-  moved_by << "the station moved " << kStationDisplacementM << " m toward the start";
-  if (p && p->success) {
-    for (StageReport& st : r.stages) st.name = "direct_" + st.name;
-    appendStages(r, d, "displaced_");
-    return after(r, std::move(*p), "",
-                 "from a plan of " + moved_by.str() + ", after every start of the request's own failed");
-  }
-  appendFailed(r, d, "displaced_", moved_by.str());
-  if (p) appendFailed(r, *p, "from_displaced_", "the request from its plan");
-  return r;
+  std::ostringstream what;
+  what << "the station moved " << kStationDisplacementM << " m toward the start";
+  return fromRelatedRequest(model, scenario, opt, std::move(r), displaced, "displaced_", what.str());
+}
+
+/// fromRelatedRequest, for a request that weighs the control energy (eta > 0 in Eq. 23), for its
+/// minimum-time twin (xi = 1, eta = 0), prefix `min_time_`. The twin has the request's constraints,
+/// so its plan is a feasible start of the request, whose cost only moves it along them. In the
+/// jet stream most energy-weighted requests that no start plans plan as their twin, and then
+/// from its plan (docs/BENCHMARKS.md "The minimum-time twin").
+PlanResult fromMinimumTimePlan(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
+                               PlanResult r) {
+  if (scenario.eta <= 0.0) return r;
+  Scenario min_time = scenario;
+  min_time.xi = 1.0;
+  min_time.eta = 0.0;
+  return fromRelatedRequest(model, scenario, opt, std::move(r), min_time, "min_time_",
+                            "the request with no energy term (eta = 0)");
 }
 }  // namespace
 
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
   PlanTrace trace;
   PlanResult r = planFromEachStart(model, scenario, opt, trace);
-  // A request from the ground that failed from every start: once more for a station 10 m away.
-  // Not a replan (its controller keeps its plan and asks again), nor where even calm air failed.
+  // A request from the ground that failed from every start: from the plan of its minimum-time
+  // twin when it weighs the energy, then from that of a station 10 m away. Not a replan (its
+  // controller keeps its plan and asks again), nor where even calm air failed.
   if (opt.warm_start || !failedInTime(r, opt, false) || !fromGroundRequest(scenario) || trace.calm_air_failed) return r;
+  r = fromMinimumTimePlan(model, scenario, opt, std::move(r));
+  if (!failedInTime(r, opt, false)) return r;
   return fromDisplacedStation(model, scenario, opt, std::move(r));
 }
 
