@@ -530,6 +530,7 @@ TEST(Planner, AStationNoGuessPlansIsPlannedArrivingIntoTheWindThenTurned) {
   EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
 }
 
+namespace {
 // The stages of `r`, a plan made from a related request's plan (fromRelatedRequest): the
 // request's own stages (direct_*), the related request's (`prefix`*), then the request's solve on
 // the requested grid from that plan (a warm start: no coarse stage; `solve_screened` first when
@@ -550,6 +551,7 @@ void expectPlannedFromRelatedRequest(const PlanResult& r, const char* prefix, do
   EXPECT_LT(std::hypot(xf(kNorth) - north_m, xf(kEast) - east_m), 0.1);
   EXPECT_LT(std::abs(xf(kAltitude) - altitude_m), 0.1);
 }
+}  // namespace
 
 // A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
 // arriving at 142 deg, eta 100) that no start of its own plans (from the guess, and turned from
