@@ -415,6 +415,32 @@ TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
   EXPECT_TRUE(calm && full) << "planned without the continuation: the guess has improved, pick a harder station";
 }
 
+// A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
+// arriving at 142 deg, eta 100) whose coarse solve from the guess, with a shooting segment per
+// control interval, is no good start. Once the wind continuation has solved calm air, the same
+// coarse solve with a shooting node at every RK4 step converges from the same guess, and the
+// requested grid (a segment per interval again) plans from it, with no step of the wind.
+TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithANodeAtEveryStep) {
+  const PlanResult r = planStation(test::scenarios().get("case4"), 22075.772794902325, 6436.0615142679162,
+                                   8837.0998090061767, 2.4751558685600754, 5.8216649177742754);
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  const std::vector<std::string> names = stageNames(r);
+  ASSERT_GE(names.size(), 4u) << stagesSummary(r.stages);
+  EXPECT_EQ(names[0], "coarse");
+  EXPECT_NE(r.stages[0].status, "CONVERGED") << "the guess started it: pick a harder station";
+  EXPECT_EQ(names[1], "wind_0");
+  EXPECT_EQ(r.stages[1].status, "CONVERGED") << stagesSummary(r.stages);
+  const StageReport* every_step = findStage(r, "coarse_every_step");
+  ASSERT_NE(every_step, nullptr) << stagesSummary(r.stages);
+  EXPECT_EQ(every_step->status, "CONVERGED") << stagesSummary(r.stages);
+  EXPECT_EQ(every_step->steps, r.stages[0].steps);  // the coarse solve's grid, a node at each of its steps
+  for (const std::string& n : names) EXPECT_NE(n, "wind_0.5") << stagesSummary(r.stages);  // the wind never scaled
+  EXPECT_EQ(names.back(), "refine");
+  EXPECT_NEAR(r.cost, r.scenario.xi * r.final_time_s + r.scenario.eta * r.energy, 1e-6 * r.cost);
+}
+
 // A request from a state mid-flight with no plan to start from (case 2's station from 15.0 km
 // up, 70 km east, climbing at the gamma limit heading 225 deg: the jet x0.8 flight of
 // scripts/closed_loop at 7800 s): the guidance law's guess cannot start it, and the wind
@@ -553,20 +579,21 @@ void expectPlannedFromRelatedRequest(const PlanResult& r, const char* prefix, do
 }
 }  // namespace
 
-// A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
-// arriving at 142 deg, eta 100) that no start of its own plans (from the guess, and turned from
-// the plan arriving into the wind, Ipopt converges to plans whose replay misses by 25-52 m): its
-// minimum-time twin (eta 0) plans, and from that plan the request itself plans, at its own cost.
+// A jet-stream station (`sweep --seed 1`'s station_jet_24: 18.2 km up, 47.1 km S, 1.2 km E,
+// arriving at 37 deg, eta 100) that no start of its own plans (from the guess its wind
+// continuation stops short of the full jet; the plan arriving into the wind, and that plan turned
+// to the requested heading, fail their verification): its minimum-time twin (eta 0) plans, and
+// from that plan the request itself plans, at its own cost.
 TEST(Planner, AnEnergyWeightedRequestNoStartPlansIsPlannedFromItsMinimumTimeTwin) {
   const Scenario sc = test::scenarios().get("case4");
   ASSERT_GT(sc.eta, 0.0);
-  const PlanResult r = planStation(sc, 22075.772794902325, 6436.0615142679162, 8837.0998090061767, 2.4751558685600754,
-                                   5.8216649177742754);
+  const PlanResult r = planStation(sc, 18170.506306029634, -47116.162999732114, 1177.2333838503764, 0.64173459202750605,
+                                   1.8140676452798778);
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
   EXPECT_EQ(r.message.rfind("from a plan of the request with no energy term (eta = 0)", 0), 0u) << r.message;
-  expectPlannedFromRelatedRequest(r, "min_time_", 22075.772794902325, 6436.0615142679162, 8837.0998090061767);
+  expectPlannedFromRelatedRequest(r, "min_time_", 18170.506306029634, -47116.162999732114, 1177.2333838503764);
   // The plan is the request's: its cost weighs the energy (J = xi t_f + eta E, Eq. 23).
   EXPECT_NEAR(r.cost, sc.xi * r.final_time_s + sc.eta * r.energy, 1e-6 * r.cost);
 }

@@ -127,16 +127,17 @@ const char* toString(PlanStatus status);
 struct StageReport {
   /// "coarse", "coarse_limited_memory" and "coarse_monotone" (its calm-air retries),
   /// "wind_<lambda>" (the wind continuation; "wind_0_limited_memory" and "wind_0_monotone" its
-  /// calm-air retries), "solve_screened" (a requested grid's solve with rows left out, solved
-  /// again), "solve", "refine"; "warm_" first on a failed warm start, "direct_" on a failed plan
-  /// that an upwind guess, the heading continuation or the displaced station planned again,
-  /// "upwind_" on an upwind guess's failed or cancelled plan, "into_wind_" on the plan arriving
-  /// into the wind that the heading continuation starts from, "heading_<lambda>" (the heading
-  /// continuation: the arrival heading turned from into the wind, lambda = 0, to the request's, 1),
-  /// "heading_" first on the stages after it when it did not plan, "min_time_" on the plan of the
-  /// request's minimum-time twin (eta = 0), "displaced_" on the plan of the station moved 10 m
-  /// toward the start, and "from_min_time_" / "from_displaced_" on the request's failed solve from
-  /// such a plan (planAscent)
+  /// calm-air retries), "coarse_every_step" (from the ground, after the continuation's calm air:
+  /// the coarse solve again with a shooting node at every RK4 step), "solve_screened" (a
+  /// requested grid's solve with rows left out, solved again), "solve", "refine"; "warm_" first on
+  /// a failed warm start, "direct_" on a failed plan that an upwind guess, the heading
+  /// continuation or the displaced station planned again, "upwind_" on an upwind guess's failed or
+  /// cancelled plan, "into_wind_" on the plan arriving into the wind that the heading continuation
+  /// starts from, "heading_<lambda>" (the heading continuation: the arrival heading turned from
+  /// into the wind, lambda = 0, to the request's, 1), "heading_" first on the stages after it when
+  /// it did not plan, "min_time_" on the plan of the request's minimum-time twin (eta = 0),
+  /// "displaced_" on the plan of the station moved 10 m toward the start, and "from_min_time_" /
+  /// "from_displaced_" on the request's failed solve from such a plan (planAscent)
   std::string name;
   std::string status;  ///< toString(SolverStatus) or the phase's own outcome
   std::string detail;  ///< the backend's words or the reason

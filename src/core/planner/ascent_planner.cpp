@@ -230,6 +230,14 @@ struct StageLimits {
   /// The start is the solution of a neighbouring problem (a continuation step from the last
   /// lambda's): SolverOptions::warm_from_neighbour.
   bool neighbouring_start = false;
+  /// A shooting node at every RK4 step (TranscriptionOptions::steps_per_segment = 1), not one per
+  /// control interval: every state of the grid is a variable and the dynamics are rows between
+  /// neighbouring steps, the direct-transcription limit of multiple shooting. From a guess that
+  /// drifts with the jet it converges where a segment per interval does not (the jet's wind-shear
+  /// instability, growth time 250-400 s, amplified over a 5-10 minute segment); its iterations
+  /// cost more (docs/BENCHMARKS.md "A shooting node at every step"). The requested grid keeps a
+  /// segment per interval and reads such a stage's multipliers by time.
+  bool node_every_step = false;
   /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
   std::vector<char> segment_rows{};
   /// Iterations and CPU seconds an earlier attempt of the same stage spent: taken off its limits.
@@ -266,6 +274,10 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   PhaseResult out;
   TranscriptionOptions to = transcriptionOptions(c.options, steps_per_interval);
   to.segment_rows = limits.segment_rows;
+  if (limits.node_every_step) {
+    to.steps_per_segment = 1;
+    to.path_row_stride = 1;  // no intermediate rows: the path constraints are all node rows and bounds
+  }
   out.nlp = std::make_unique<MultipleShooting>(c.optimizer, c.scenario, to);
   Eigen::VectorXd z0 = out.nlp->encode(start.controls, start.controls.endTime(), &start.states);
   if (earlier) {  // start the finer grid on its own defects
@@ -292,13 +304,15 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   }
   const bool earlier_multipliers =
       earlier && earlier->solver.constraint_multipliers.size() == earlier->nlp->numConstraints();
-  if (earlier_multipliers && earlier->nlp->nodes() == out.nlp->nodes()) {
+  if (earlier_multipliers && earlier->nlp->nodes() == out.nlp->nodes() &&
+      earlier->nlp->segments() == out.nlp->segments()) {
     so.warm_start = true;
     so.warm_multipliers = out.nlp->mapMultipliers(*earlier->nlp, earlier->solver.constraint_multipliers);
     so.warm_lower_multipliers = earlier->solver.lower_bound_multipliers;
     so.warm_upper_multipliers = earlier->solver.upper_bound_multipliers;
   } else if (earlier_multipliers) {
-    // A coarse phase on fewer nodes (coarseNodes): its multipliers as functions of time.
+    // A coarse phase on fewer nodes (coarseNodes) or other segments (StageLimits::node_every_step):
+    // its multipliers as functions of time.
     const SolverResult& e = earlier->solver;
     so.warm_start = out.nlp->readMultipliers(
         earlier->nlp->timedMultipliers(e.z, e.constraint_multipliers, e.lower_bound_multipliers,
@@ -482,8 +496,10 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 /// StageTimeLimits::continuation_step_s is too long (a restoration iteration on the path rows
 /// costs ten normal ones). At most kContinuationSolves solves, StageTimeLimits::continuation_s
 /// after the first. The grid is the coarse one on the start's t_f; the stages are named `prefix`
-/// and lambda. Returns the coarse phase solved at lambda = 1, or nothing with `reached` the largest
-/// lambda solved (-1: not even 0).
+/// and lambda. `jump`, when given, is tried once lambda = 0 is solved: a solve of the request's
+/// problem (lambda = 1) by another way, which ends the continuation when it is a good start.
+/// Returns the coarse phase solved at lambda = 1, or nothing with `reached` the largest lambda
+/// solved (-1: not even 0).
 constexpr int kContinuationSolves = 16;
 constexpr double kContinuationMinStep = 1.0 / 32.0;
 constexpr double kContinuationFirstStep = 0.5, kReplanFirstStep = 1.0;
@@ -504,7 +520,8 @@ struct HomotopyPoint {
 };
 Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& first,
                           const std::function<HomotopyPoint(double)>& at, const std::string& prefix, bool retry_first,
-                          double first_step, double min_step) {
+                          double first_step, double min_step,
+                          const std::function<std::optional<PhaseResult>()>& jump = {}) {
   Continuation out;
   const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, first.controls.endTime(), spi));
   const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
@@ -532,6 +549,12 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
   if (interrupted(last)) return out.last = std::move(last), std::move(out);
   if (!goodStart(last)) return out.last = std::move(last), std::move(out);
   out.reached = 0.0;
+  if (jump) {
+    if (std::optional<PhaseResult> j = jump()) {
+      if (interrupted(*j)) return out.last = std::move(*j), std::move(out);
+      if (goodStart(*j)) return out.solved = std::move(*j), std::move(out);
+    }
+  }
   double step = first_step;
   const double cpu0 = threadCpuSeconds();
   for (int solves = 1; solves < kContinuationSolves && step >= min_step &&
@@ -562,14 +585,20 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
 ///   where it is good), its first solve retried with the limited-memory Hessian as the coarse
 ///   solve in calm air is (planOnce: it is the same solve as a calm-air request's; measured:
 ///   `sweep --seed 3`'s station_jet_0, whose calm-air twin plans only so), its first step half of
-///   the wind;
+///   the wind. From the ground (`guess`: the guess flown in the request's wind, whose coarse solve
+///   failed), once calm air is solved, that coarse solve is tried once more with a shooting node
+///   at every step (StageLimits::node_every_step, stage `coarse_every_step`) before the wind is
+///   scaled up: from the same guess it mostly converges, and to a faster plan than the
+///   continuation's (docs/BENCHMARKS.md "A shooting node at every step"). Only after calm air
+///   planned: a request even calm air fails is let fail fast, as before (the eastern bound of 5 km
+///   in the jet converges on that grid where the requested grid cannot follow it);
 /// - a replan warm-started from a plan made in another wind (a new wind estimate: `from` is the
 ///   plan's wind, `warm` the plan's remainder): the old plan is a near-solution in its own wind.
 ///   Its one step is the whole wind (the direct replan in the new wind), never halved: in the
 ///   closed loop's replans a halved step never led to a plan (0 of 119) and cost 1-5 s each time;
 ///   the replan is then made from the guess.
 Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const WindModelPtr& from,
-                              const std::optional<WarmStart>& warm) {
+                              const std::optional<WarmStart>& warm, const WarmStart* guess = nullptr) {
   const WindModelPtr to = c.optimizer.environment().wind;
   // The blended models outlive the transcriptions that reference them (the result's phases).
   const auto models = std::make_shared<std::deque<AirshipDynamics>>();
@@ -585,12 +614,23 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     const InitialGuess calm_guess = guidanceGuess(blended(0.0), c.scenario);
     first = startFrom(calm_guess.controls, calm_guess.flown);
   }
+  std::function<std::optional<PhaseResult>()> jump;
+  if (guess && !warm)
+    jump = [&c, &solver, spi, guess]() -> std::optional<PhaseResult> {
+      StageLimits every_step{kMaxStageIterations, kCoarseRestoration, c.options.stage_time_limits.coarse_s, false,
+                             true};
+      every_step.node_every_step = true;
+      const int steps = coarseStepsPerInterval(c.options, guess->controls.endTime(), spi);
+      if (steps >= spi) return std::nullopt;  // no grid coarser than the requested one
+      return solvePhase(c, solver, "coarse_every_step", steps, *guess, nullptr, every_step);
+    };
   Continuation out = continuation(
       c, solver, spi, first,
       [&](double lambda) {
         return HomotopyPoint{blended(lambda), c.scenario};
       },
-      "wind_", !warm, warm ? kReplanFirstStep : kContinuationFirstStep, warm ? kReplanFirstStep : kContinuationMinStep);
+      "wind_", !warm, warm ? kReplanFirstStep : kContinuationFirstStep, warm ? kReplanFirstStep : kContinuationMinStep,
+      jump);
   out.keep_alive = models;
   return out;
 }
@@ -1018,7 +1058,9 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       // leave), or only the guess is (a climb drifting downwind): the wind continuation decides.
       if (!coarse || !goodStart(*coarse)) {
         Continuation cont;
-        if (continuation) cont = windContinuation(cc, *solver, spi, std::make_shared<CalmWind>(), std::nullopt);
+        if (continuation)
+          cont = windContinuation(cc, *solver, spi, std::make_shared<CalmWind>(), std::nullopt,
+                                  fromGround(c) && coarse ? &start : nullptr);
         const double reached = cont.reached;
         if (trace && continuation && reached < 0.0) trace->calm_air_failed = true;
         if (cont.stopped != SolverStatus::kConverged) {
