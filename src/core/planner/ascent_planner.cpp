@@ -233,10 +233,11 @@ struct StageLimits {
   /// A shooting node at every RK4 step (TranscriptionOptions::steps_per_segment = 1), not one per
   /// control interval: every state of the grid is a variable and the dynamics are rows between
   /// neighbouring steps, the direct-transcription limit of multiple shooting. From a guess that
-  /// drifts with the jet it converges where a segment per interval does not (the jet's wind-shear
-  /// instability, growth time 250-400 s, amplified over a 5-10 minute segment); its iterations
-  /// cost more (docs/BENCHMARKS.md "A shooting node at every step"). The requested grid keeps a
-  /// segment per interval and reads such a stage's multipliers by time.
+  /// drifts with the jet it mostly converges where a segment per interval does not (our reading:
+  /// the jet's wind-shear instability, growth time 250-400 s, grows over a 5-10 minute segment,
+  /// not over one step); its iterations cost more (docs/BENCHMARKS.md "A shooting node at every
+  /// step"). The requested grid keeps a segment per interval and reads such a stage's multipliers
+  /// by time.
   bool node_every_step = false;
   /// TranscriptionOptions::segment_rows of the stage's grid (empty: every path row).
   std::vector<char> segment_rows{};
@@ -586,7 +587,8 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
 ///   solve in calm air is (planOnce: it is the same solve as a calm-air request's; measured:
 ///   `sweep --seed 3`'s station_jet_0, whose calm-air twin plans only so), its first step half of
 ///   the wind. From the ground (`guess`: the guess flown in the request's wind, whose coarse solve
-///   failed), once calm air is solved, that coarse solve is tried once more with a shooting node
+///   on `guess_steps` RK4 steps per interval failed), once calm air is solved, that coarse solve is
+///   tried once more on the same grid with a shooting node
 ///   at every step (StageLimits::node_every_step, stage `coarse_every_step`) before the wind is
 ///   scaled up: from the same guess it mostly converges, and to a faster plan than the
 ///   continuation's (docs/BENCHMARKS.md "A shooting node at every step"). Only after calm air
@@ -598,7 +600,8 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
 ///   closed loop's replans a halved step never led to a plan (0 of 119) and cost 1-5 s each time;
 ///   the replan is then made from the guess.
 Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const WindModelPtr& from,
-                              const std::optional<WarmStart>& warm, const WarmStart* guess = nullptr) {
+                              const std::optional<WarmStart>& warm, const WarmStart* guess = nullptr,
+                              int guess_steps = 0) {
   const WindModelPtr to = c.optimizer.environment().wind;
   // The blended models outlive the transcriptions that reference them (the result's phases).
   const auto models = std::make_shared<std::deque<AirshipDynamics>>();
@@ -616,13 +619,11 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
   }
   std::function<std::optional<PhaseResult>()> jump;
   if (guess && !warm)
-    jump = [&c, &solver, spi, guess]() -> std::optional<PhaseResult> {
+    jump = [&c, &solver, guess, guess_steps]() -> std::optional<PhaseResult> {
       StageLimits every_step{kMaxStageIterations, kCoarseRestoration, c.options.stage_time_limits.coarse_s, false,
                              true};
       every_step.node_every_step = true;
-      const int steps = coarseStepsPerInterval(c.options, guess->controls.endTime(), spi);
-      if (steps >= spi) return std::nullopt;  // no grid coarser than the requested one
-      return solvePhase(c, solver, "coarse_every_step", steps, *guess, nullptr, every_step);
+      return solvePhase(c, solver, "coarse_every_step", guess_steps, *guess, nullptr, every_step);
     };
   Continuation out = continuation(
       c, solver, spi, first,
@@ -1060,7 +1061,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         Continuation cont;
         if (continuation)
           cont = windContinuation(cc, *solver, spi, std::make_shared<CalmWind>(), std::nullopt,
-                                  fromGround(c) && coarse ? &start : nullptr);
+                                  fromGround(c) && coarse ? &start : nullptr, spi_coarse);
         const double reached = cont.reached;
         if (trace && continuation && reached < 0.0) trace->calm_air_failed = true;
         if (cont.stopped != SolverStatus::kConverged) {
