@@ -521,8 +521,7 @@ struct HomotopyPoint {
 };
 Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& first,
                           const std::function<HomotopyPoint(double)>& at, const std::string& prefix, bool retry_first,
-                          double first_step, double min_step,
-                          const std::function<std::optional<PhaseResult>()>& jump = {}) {
+                          double first_step, double min_step, const std::function<PhaseResult()>& jump = {}) {
   Continuation out;
   const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, first.controls.endTime(), spi));
   const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
@@ -551,10 +550,9 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
   if (!goodStart(last)) return out.last = std::move(last), std::move(out);
   out.reached = 0.0;
   if (jump) {
-    if (std::optional<PhaseResult> j = jump()) {
-      if (interrupted(*j)) return out.last = std::move(*j), std::move(out);
-      if (goodStart(*j)) return out.solved = std::move(*j), std::move(out);
-    }
+    PhaseResult j = jump();
+    if (interrupted(j)) return out.last = std::move(j), std::move(out);
+    if (goodStart(j)) return out.solved = std::move(j), std::move(out);
   }
   double step = first_step;
   const double cpu0 = threadCpuSeconds();
@@ -617,9 +615,9 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
     const InitialGuess calm_guess = guidanceGuess(blended(0.0), c.scenario);
     first = startFrom(calm_guess.controls, calm_guess.flown);
   }
-  std::function<std::optional<PhaseResult>()> jump;
+  std::function<PhaseResult()> jump;
   if (guess && !warm)
-    jump = [&c, &solver, guess, guess_steps]() -> std::optional<PhaseResult> {
+    jump = [&c, &solver, guess, guess_steps] {
       StageLimits every_step{kMaxStageIterations, kCoarseRestoration, c.options.stage_time_limits.coarse_s, false,
                              true};
       every_step.node_every_step = true;
