@@ -130,6 +130,7 @@ class PlanningCommands(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stderr)
             self.assertRegex(r.stdout, r"\| all \| [0-9]+ \| [0-9]+ \|")
             self.assertIn("station_calm", r.stdout)
+            self.assertIn("stations from case2", r.stdout)  # the default
             with open(csv) as f:
                 rows = f.read().splitlines()
             self.assertTrue(rows[0].startswith("name,category,wind,eta,"))
@@ -137,6 +138,25 @@ class PlanningCommands(unittest.TestCase):
             # A row is the request to the last digit (random stations need more than 6 of them).
             north = rows[1].split(",")[rows[0].split(",").index("target_north_m")]
             self.assertGreater(len(north.lstrip("-").replace(".", "")), 10, rows[1])
+
+
+    def test_sweep_draws_its_stations_from_the_scenario_it_is_given(self):
+        # A ceiling of 12 km, below every generated station (15-23 km up): each request carries the
+        # scenario's constraints, and is refused for them by name before any solve.
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "low.yaml")
+            with open(path, "w") as f:
+                f.write("default: low\nscenarios:\n  low:\n    xi: 1.0\n    eta: 0.0\n    wind: none\n"
+                        "    gamma_limit: true\n    power_limit: false\n    target: {altitude_m: 10000}\n"
+                        "    constraints: {altitude_max_m: 12000}\n")
+            r = run("sweep", "--count", "2", "--scenarios", path, "--scenario", "low", "--quiet")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("stations from low", r.stdout)
+            self.assertEqual(r.stdout.count("INVALID_REQUEST: target.altitude_m"), 2, r.stdout)
+            self.assertIn("| all | 2 | 0 |", r.stdout)
+        r = run("sweep", "--count", "2", "--scenario", "nope", "--quiet")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("unknown scenario 'nope'", r.stdout + r.stderr)
 
 
 class PlotAscent(unittest.TestCase):

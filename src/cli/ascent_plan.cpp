@@ -488,6 +488,9 @@ int main(int argc, char** argv) {
                    "each of the first 4 verified jet-stream plans)")
       ->check(CLI::Range(1, 100000));
   sweep->add_option("--seed", sweep_w.seed, "seed of the generated requests (default 1)");
+  sweep->add_option("--scenario", sweep_w.scenario,
+                    "the scenario whose xi, gamma and power limits, constraints and initial state the generated "
+                    "stations take (default case2); each draws its wind, eta, station and launch heading");
   sweep->add_option("--sounding", sweep_w.soundings, "also plan cases 2-4 and 4 generated stations in this sounding")
       ->check(CLI::ExistingFile);
   sweep->add_option("--csv", sweep_w.csv, "one row per request");

@@ -56,7 +56,7 @@ int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const Pl
              const SweepOptions& sw, std::ostream& out) {
   std::mt19937 rng(sw.seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const Scenario& base = scenarios.get("case2");  // the paper's constraints, the gamma limit on
+  const Scenario& base = scenarios.get(sw.scenario);  // case2 by default: the paper's constraints, the gamma limit on
   const double etas[] = {0.0, 0.0, 1.0, 10.0, 100.0};
   std::vector<Request> requests;
   // A station 15-23 km up within +-60 km, any arrival heading, any launch heading, a weight from
@@ -149,7 +149,8 @@ int runSweep(const PlannerConfig& config, const ScenarioSet& scenarios, const Pl
     out << buf;
   }
   out << "\nsolver " << toString(options.backend) << ", " << options.nodes << " nodes, >= " << options.min_total_steps
-      << " RK4 steps, refine " << options.refine_steps_factor << ", seed " << sw.seed << "\n";
+      << " RK4 steps, refine " << options.refine_steps_factor << ", seed " << sw.seed << ", stations from "
+      << sw.scenario << "\n";
   bool any = false;
   for (std::size_t q = 0; q < outcomes.size(); ++q) {
     const Outcome& o = outcomes[q];

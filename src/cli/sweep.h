@@ -18,6 +18,9 @@ namespace cli {
 struct SweepOptions {
   int count = 60;
   unsigned seed = 1;
+  /// The scenario the generated stations start from: its xi, gamma and power limits, constraints
+  /// and initial state; each station draws its wind, eta, target and launch heading.
+  std::string scenario = "case2";
   std::vector<std::string> soundings;
   std::string csv;
   bool progress = true;  ///< a line per request on stderr (off with --quiet)
