@@ -139,7 +139,6 @@ class PlanningCommands(unittest.TestCase):
             north = rows[1].split(",")[rows[0].split(",").index("target_north_m")]
             self.assertGreater(len(north.lstrip("-").replace(".", "")), 10, rows[1])
 
-
     def test_sweep_draws_its_stations_from_the_scenario_it_is_given(self):
         # A ceiling of 12 km, below every generated station (15-23 km up): each request carries the
         # scenario's constraints, and is refused for them by name before any solve.
