@@ -134,6 +134,29 @@ TEST(Planner, Table3TrendsHoldBetweenConvergedPlans) {
   EXPECT_GT(c2.verification.max_east_m, 50000.0);
 }
 
+// A request without the gamma limit is planned as its twin with the limit, whose plan meets every
+// constraint of the request: returned verified against the request (whose rows have no gamma
+// limit), the twin's stages renamed, and not claimed a first-order point of the request.
+TEST(Planner, ARequestWithoutTheGammaLimitReturnsThePlanOfItsTwinWithIt) {
+  const Scenario& sc = test::scenarios().get("case1_free_gamma");
+  ASSERT_FALSE(sc.gamma_limit);
+  const PlanResult r = planAscent(test::modelFor(sc), sc, test::planOptions());
+  ASSERT_TRUE(r.success) << r.message;
+  const PlanResult& twin = planFor("case1");
+  EXPECT_FALSE(r.scenario.gamma_limit);
+  EXPECT_FALSE(r.first_order_optimal);
+  EXPECT_TRUE(twin.first_order_optimal);
+  EXPECT_NEAR(r.final_time_s, twin.final_time_s, 1e-6);
+  expectPapersTolerances(r.verification);
+  double max_gamma = 0.0;
+  for (const State& x : r.trajectory.states) max_gamma = std::max(max_gamma, std::abs(x(kGamma)));
+  EXPECT_LE(max_gamma, sc.bounds.gamma_max_rad + 1e-6);
+  EXPECT_NE(findStage(r, "gamma_limited_refine"), nullptr) << stagesSummary(r.stages);
+  EXPECT_EQ(findStage(r, "refine"), nullptr) << stagesSummary(r.stages);
+  EXPECT_NE(r.message.find("planned with the gamma limit"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("not of this one"), std::string::npos) << r.message;
+}
+
 // NLopt's SLSQP, the paper's SQP family, plans case 1 too (on its interval-envelope rows), to its
 // own convergence: its one stage has only the plan's deadline (no Ipopt stage limit cuts it).
 TEST(Planner, SlsqpPlansCase1) {

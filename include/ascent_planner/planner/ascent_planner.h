@@ -185,7 +185,9 @@ struct PlanResult {
 /// turn, until one plans (docs/RESULTS.md "How the planner gets there", 6), then arriving into the
 /// wind at the station and turned to the request's heading (7), then, from each of those starts,
 /// for its minimum-time twin when it weighs the control energy (8), then for the station moved 10 m
-/// toward the start (9), either plan the warm start of the request itself.
+/// toward the start (9), either plan the warm start of the request itself. A request without the
+/// gamma limit is planned with it (10): that plan meets all of its constraints and is returned,
+/// verified against it, with first_order_optimal false.
 PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& options);
 
 /// The warm start of a replan from `from` (e.g. the state a tracking controller reports): the

@@ -1423,7 +1423,10 @@ PlanResult fromMinimumTimePlan(const AirshipDynamics& model, const Scenario& sce
 }
 }  // namespace
 
-PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+namespace {
+/// planAscent for a request with the gamma limit, or one without it that fromGammaLimitedPlan
+/// does not take.
+PlanResult planEachWay(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
   PlanTrace trace;
   PlanResult r = planFromEachStart(model, scenario, opt, trace);
   // A request from the ground that failed from every start: from the plan of its minimum-time
@@ -1433,6 +1436,52 @@ PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, co
   r = fromMinimumTimePlan(model, scenario, opt, std::move(r));
   if (!failedInTime(r, opt, false)) return r;
   return fromDisplacedStation(model, scenario, opt, std::move(r));
+}
+
+/// Whether a request without the gamma limit has a twin with it: its initial and terminal
+/// flight-path angles inside the limit (validateScenario's test for a request with the limit).
+bool hasGammaLimitedTwin(const Scenario& s) {
+  const double limit = s.bounds.gamma_max_rad + 1e-12;
+  return !s.gamma_limit && std::abs(s.boundary.initial(kGamma)) <= limit &&
+         std::abs(s.boundary.target_gamma_rad) <= limit;
+}
+
+/// A request without the gamma limit (Eq. 26 only, `case1_free_gamma`) planned as its twin with
+/// the limit (the thrust table's domain, constraints.gamma_max_deg), whose plan meets every
+/// constraint of the request: verified against the request, returned with first_order_optimal
+/// false (a first-order point of the twin, not of the request; its message says so) and the
+/// twin's stages prefixed `gamma_limited_`. Without the limit the optimum climbs as steeply as a
+/// bound lets it, toward vertical flight, where Eq. 9's heading rate (divided by V cos gamma) is
+/// singular: from the guess Ipopt converged for none of 20 random stations, nor from the twin's
+/// plan for any of them or of the two scenarios (docs/RESULTS.md "Variants").
+PlanResult fromGammaLimitedPlan(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+  Scenario limited = scenario;
+  limited.gamma_limit = true;
+  PlanResult r = planEachWay(model, limited, opt);
+  for (StageReport& st : r.stages) st.name = "gamma_limited_" + st.name;
+  r.scenario = scenario;
+  std::ostringstream what;
+  what << "planned with the gamma limit (+-" << rad2deg(scenario.bounds.gamma_max_rad) << " deg)";
+  if (!r.success) {
+    r.message = what.str() + ": " + r.message;
+    return r;
+  }
+  r.verification = verifyPlan(model, scenario, r.schedule, r.steps, opt.tolerances);
+  r.first_order_optimal = false;
+  std::ostringstream msg;
+  msg << what.str() << ", a plan that meets every constraint of this request: " << r.verification.summary()
+      << "; a first-order point of the request with the limit (residual " << r.kkt_residual << "), not of this one";
+  r.message = msg.str();
+  if (!r.verification.ok()) {
+    r.success = false;
+    r.status = PlanStatus::kVerificationFailed;
+  }
+  return r;
+}
+}  // namespace
+
+PlanResult planAscent(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
+  return hasGammaLimitedTwin(scenario) ? fromGammaLimitedPlan(model, scenario, opt) : planEachWay(model, scenario, opt);
 }
 
 std::optional<WarmStart> shiftedWarmStart(const PlanResult& previous, const State& from, bool keep_mesh) {
