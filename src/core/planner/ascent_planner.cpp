@@ -1452,8 +1452,8 @@ bool hasGammaLimitedTwin(const Scenario& s) {
 /// false (a first-order point of the twin, not of the request; its message says so) and the
 /// twin's stages prefixed `gamma_limited_`. Without the limit the optimum climbs as steeply as a
 /// bound lets it, toward vertical flight, where Eq. 9's heading rate (divided by V cos gamma) is
-/// singular: from the guess Ipopt converged for none of 20 random stations, nor from the twin's
-/// plan for any of them or of the two scenarios (docs/RESULTS.md "Variants").
+/// singular (our reading), and Ipopt converged from neither the guess nor the twin's plan for any
+/// request we tried (docs/RESULTS.md "Variants").
 PlanResult fromGammaLimitedPlan(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
   Scenario limited = scenario;
   limited.gamma_limit = true;
