@@ -1469,7 +1469,7 @@ PlanResult fromGammaLimitedPlan(const AirshipDynamics& model, const Scenario& sc
   r.verification = verifyPlan(model, scenario, r.schedule, r.steps, opt.tolerances);
   r.first_order_optimal = false;
   std::ostringstream msg;
-  msg << what.str() << ", a plan that meets every constraint of this request: " << r.verification.summary()
+  msg << what.str() << ", whose constraints include every one of this request's: " << r.verification.summary()
       << "; a first-order point of the request with the limit (residual " << r.kkt_residual << "), not of this one";
   r.message = msg.str();
   if (!r.verification.ok()) {
