@@ -1421,9 +1421,7 @@ PlanResult fromMinimumTimePlan(const AirshipDynamics& model, const Scenario& sce
   return fromRelatedRequest(model, scenario, opt, std::move(r), min_time, "min_time_",
                             "the request with no energy term (eta = 0)");
 }
-}  // namespace
 
-namespace {
 /// planAscent for a request with the gamma limit, or one without it that fromGammaLimitedPlan
 /// does not take.
 PlanResult planEachWay(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt) {
