@@ -187,6 +187,35 @@ TEST(Transcription, EveryStepRowsAndNodeBoundsAreTheConstraintSet) {
   EXPECT_NEAR(MultipleShooting(m, sc, exact).variableUpper()(x1 + kGamma) * 0.1, sc.bounds.gamma_max_rad, 1e-12);
 }
 
+// t_f's box starts at 600 s for an ascent, lower for a request that can end sooner: no earlier
+// than its altitude change at the climb-rate bound and its distance at the speed bound plus the
+// strongest wind, and never below 10 s.
+TEST(Transcription, TheFinalTimesBoxStartsWhereTheRequestCouldEnd) {
+  TranscriptionOptions to;
+  to.nodes = 4;
+  to.steps_per_interval = 5;
+  const auto lowerEnd = [&](const Scenario& sc) {
+    const MultipleShooting nlp(test::modelFor(sc), sc, to);
+    return nlp.variableLower()(3 * to.nodes) * 1e4;  // t_f follows the node controls, in units of 10^4 s
+  };
+  const Scenario& ascent = test::scenarios().get("case2");
+  EXPECT_NEAR(lowerEnd(ascent), 600.0, 1e-9);
+  Scenario near = test::scenarios().get("case1");  // calm air, 1 km from the station at its altitude
+  near.boundary.initial << 18.5, 0.0, deg2rad(270.0), 0.0, 1000.0, near.boundary.target_altitude_m;
+  const double t_near = lowerEnd(near);
+  EXPECT_LT(t_near, 1000.0 / near.bounds.speed_max_mps);
+  EXPECT_GT(t_near, 10.0);
+  Scenario climb = near;  // 3 km below it: 375 s at 8 m/s
+  climb.boundary.initial(kAltitude) -= 3000.0;
+  EXPECT_NEAR(lowerEnd(climb), 3000.0 / near.bounds.climb_rate_max_mps, 1e-9);
+  Scenario jet = near;  // the strongest wind of the jet stream (42.7 m/s east near 12 km) lowers it
+  jet.wind = "jet_stream";
+  EXPECT_LT(lowerEnd(jet), 1000.0 / (near.bounds.speed_max_mps + 42.6));
+  Scenario there = near;  // from the station to itself
+  there.boundary.initial(kEast) = there.boundary.target_east_m;
+  EXPECT_NEAR(lowerEnd(there), 10.0, 1e-9);
+}
+
 /// `nlp` at the guidance-law guess's controls and flight over 3000 s: the point and its row values.
 std::pair<Eigen::VectorXd, Eigen::VectorXd> rowsAtGuess(MultipleShooting& nlp, const AirshipDynamics& m,
                                                         const Scenario& sc) {

@@ -238,6 +238,35 @@ TEST(Planner, MidFlightReplanFromTheShiftedPlan) {
   EXPECT_LE(r.final_time_s, c2.final_time_s - c2.trajectory.time_s[c2.trajectory.size() / 2] + 60.0);
 }
 
+// Requests a few kilometres from the station, at its altitude (a tracking controller's last
+// replans): they arrive in one to five minutes. With t_f's box at 600 s they had to loiter, and
+// neither planned (NOT_CONVERGED): calm air 1 km east of the station heading west, and the jet
+// stream 3 km south-west of it with the wind behind (the station's arrival heading 48 deg).
+TEST(Planner, ARequestNearTheStationArrivesInMinutes) {
+  Scenario calm = test::scenarios().get("case1");
+  calm.boundary.initial << 18.5, 0.0, deg2rad(270.0), 0.0, 1000.0, calm.boundary.target_altitude_m;
+  Scenario jet = test::scenarios().get("case2");
+  jet.boundary.initial << 18.5, 0.0, deg2rad(48.0), -2000.0, -2230.0, jet.boundary.target_altitude_m;
+  jet.boundary.target_heading_rad = deg2rad(48.0);
+  for (Scenario sc : {calm, jet}) {
+    SCOPED_TRACE(sc.name);
+    validateScenario(sc, test::defaultConfig());
+    const AirshipDynamics model = test::modelFor(sc);
+    const PlanResult r = planAscent(model, sc, test::planOptions());
+    ASSERT_TRUE(r.success) << r.message;
+    expectPapersTolerances(r.verification);
+    expectFinerReplayOnTarget(r);
+    const BoundaryConditions& bc = sc.boundary;
+    const double distance = std::hypot(bc.initial(kNorth) - bc.target_north_m, bc.initial(kEast) - bc.target_east_m);
+    const WindSample w = model.wind().at(bc.target_altitude_m);
+    EXPECT_LT(r.final_time_s, 300.0);
+    // No faster than the speed bound with the wind behind; in calm air about the straight line at
+    // the level trim speed at 20 km (18.5 m/s).
+    EXPECT_GT(r.final_time_s, distance / (sc.bounds.speed_max_mps + std::hypot(w.east_mps, w.north_mps)));
+    if (sc.wind == "none") EXPECT_NEAR(r.final_time_s, distance / 18.5, 0.1 * distance / 18.5);
+  }
+}
+
 // A replan repeats itself, to the last bit, whatever the process solved before it (a node's replan
 // in its third hour is the replan planned alone): MUMPS' SCOTCH ordering starts every solve from
 // the same random state.

@@ -37,6 +37,32 @@ void forEachSegment(int segments, F&& f) {
 
 constexpr double kTimeScale = 1.0e4;                            ///< s: t_f enters z as t_f / 10^4 s
 constexpr double kMinFinalTime = 600.0, kMaxFinalTime = 2.0e5;  ///< s, a box that keeps dt sane
+/// s: the box's lower end at the least (a request from the station to itself).
+constexpr double kShortestFinalTime = 10.0;
+/// m, m/s: the altitude spacing the wind is sampled at for its largest speed, and the margin
+/// added for what the samples miss between them.
+constexpr double kWindSampleM = 100.0, kWindSampleMarginMps = 5.0;
+
+/// The lower end of t_f's box, s: kMinFinalTime, or less for a request that can end sooner. No
+/// flight ends before its altitude change at the climb-rate bound (Eq. 26) nor before its
+/// horizontal distance at the speed bound plus the strongest wind between the altitude bounds:
+/// a mid-flight replan a few kilometres from the station arrives in 1-5 minutes, and a box at
+/// 600 s would make it loiter (it then fails to converge, or returns a 600 s loop). The ascents,
+/// whose climb alone takes longer, keep kMinFinalTime.
+double shortestFinalTime(const AirshipDynamics& model, const Scenario& scenario) {
+  const BoundaryConditions& bc = scenario.boundary;
+  const ConstraintBounds& b = scenario.bounds;
+  double wind = 0.0;
+  for (double h = b.altitude_min_m;; h = std::min(h + kWindSampleM, b.altitude_max_m)) {
+    const WindSample w = model.wind().at(h);
+    wind = std::max(wind, std::hypot(w.east_mps, w.north_mps));
+    if (h >= b.altitude_max_m) break;
+  }
+  const double climb = std::abs(bc.target_altitude_m - bc.initial(kAltitude)) / b.climb_rate_max_mps;
+  const double reach = std::hypot(bc.target_north_m - bc.initial(kNorth), bc.target_east_m - bc.initial(kEast)) /
+                       (b.speed_max_mps + wind + kWindSampleMarginMps);
+  return std::min(kMinFinalTime, std::max({kShortestFinalTime, climb, reach}));
+}
 /// Terminal rows: gamma and heading in rad, positions in km (so 1e-9 is 1 micrometre).
 constexpr double kTerminalRowScale[5] = {1.0, 1.0, 1000.0, 1000.0, 1000.0};
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -99,7 +125,7 @@ MultipleShooting::MultipleShooting(const AirshipDynamics& model, const Scenario&
       z_lo_(controlCol(i) + cb.index) = cb.lower / scales_.control(cb.index);
       z_hi_(controlCol(i) + cb.index) = cb.upper / scales_.control(cb.index);
     }
-  z_lo_(timeCol()) = kMinFinalTime / kTimeScale;
+  z_lo_(timeCol()) = shortestFinalTime(model_, scenario_) / kTimeScale;
   z_hi_(timeCol()) = kMaxFinalTime / kTimeScale;
   State lo, hi;
   lo << 0.5, -deg2rad(80.0), -20 * kPi, b.north_min_m - 1e4, b.east_min_m - 1e4, b.altitude_min_m - 1000.0;
