@@ -247,6 +247,15 @@ class MidflightRequests(unittest.TestCase):
             bad = subprocess.run([PY, script, "--every-s", "0", path], capture_output=True, text=True)
             self.assertNotEqual(bad.returncode, 0)
             self.assertIn("--every-s", bad.stderr)
+            # --last-s: from 1250 s before the end (550 s: the state at 600 s) on, not from --first-s.
+            r = subprocess.run([PY, script, "--every-s", "600", "--first-s", "0", "--tail-s", "0", "--last-s", "1250",
+                                "--keep-yaml", yaml_path, path], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            names = [l.split("|")[1].strip() for l in r.stdout.splitlines() if l.startswith("| flown_")]
+            self.assertEqual(names, ["flown_550"], r.stdout)
+            bad = subprocess.run([PY, script, "--last-s", "0", path], capture_output=True, text=True)
+            self.assertNotEqual(bad.returncode, 0)
+            self.assertIn("--last-s", bad.stderr)
 
 
 SOUNDING = os.path.join(ROOT, "../shared/data/soundings/camborne-03808-2012-06-22-12Z.txt")

@@ -35,9 +35,10 @@ void forEachSegment(int segments, F&& f) {
   if (!error.empty()) throw std::runtime_error(error);
 }
 
-constexpr double kTimeScale = 1.0e4;                            ///< s: t_f enters z as t_f / 10^4 s
-constexpr double kMinFinalTime = 600.0, kMaxFinalTime = 2.0e5;  ///< s, a box that keeps dt sane
-/// s: the box's lower end at the least (a request from the station to itself).
+constexpr double kTimeScale = 1.0e4;  ///< s: t_f enters z as t_f / 10^4 s
+/// s: t_f's box, from kMinFinalTime (or less: shortestFinalTime) to kMaxFinalTime.
+constexpr double kMinFinalTime = 600.0, kMaxFinalTime = 2.0e5;
+/// s: the box's lower end at the least (a request from the station to itself; RK4 steps > 0).
 constexpr double kShortestFinalTime = 10.0;
 /// m, m/s: the altitude spacing the wind is sampled at for its largest speed, and the margin
 /// added for what the samples miss between them.
