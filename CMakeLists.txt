@@ -207,4 +207,6 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(test_${t}_ros airship_sim_node tracking_controller_node ascent_planner_node
       ${PROJECT_NAME}_generate_messages_cpp)
   endforeach()
+  # The same loop with the first plan 70 km inside the airspace: it also asserts the airspace.
+  add_rostest(test/closed_loop_margin.test DEPENDENCIES test_closed_loop_ros)
 endif()

@@ -13,6 +13,8 @@
   <arg name="turbulence" default=""/>
   <arg name="seed" default=""/>
   <arg name="controller" default=""/>  <!-- open_loop | lqr | lqr_replan -->
+  <!-- m: the first plan keeps this far inside the airspace's north and east bounds (0: none) -->
+  <arg name="first_plan_airspace_margin" default=""/>
   <!-- lockstep: the simulator waits for each command (as fast as the loop runs, independent of
        the machine); time_factor caps simulated s per wall s (0: no cap; required without lockstep) -->
   <arg name="lockstep" default=""/>
@@ -54,6 +56,8 @@
         required="true">
     <param if="$(eval arg('scenario') != '')" name="scenario" type="str" value="$(arg scenario)"/>
     <param if="$(eval arg('controller') != '')" name="controller" type="str" value="$(arg controller)"/>
+    <param if="$(eval arg('first_plan_airspace_margin') != '')" name="first_plan_airspace_margin" type="double"
+           value="$(arg first_plan_airspace_margin)"/>
     <param if="$(eval arg('lockstep') != '')" name="lockstep" type="bool" value="$(arg lockstep)"/>
     <param if="$(eval arg('frame_id') != '')" name="frame_id" type="str" value="$(arg frame_id)"/>
     <remap from="state" to="airship_sim/state"/>

@@ -1,5 +1,7 @@
 // rostest of the closed loop (test/closed_loop.test): case 2 flown with LQR and replanning in the
 // jet stream x1.2 reaches the station (issue 12's target: 500 m horizontally, 50 m in altitude).
+// With a private parameter ~max_excursion_m (test/closed_loop_margin.test: the first plan 70 km
+// inside the airspace) it also asserts the flight's largest excursion from the airspace.
 #include <mutex>
 #include <optional>
 
@@ -44,6 +46,9 @@ TEST(ClosedLoop, LqrWithReplanningReachesTheStationInAStrongerJet) {
   ASSERT_TRUE(status);
   EXPECT_GE(status->replans, 1u);  // the plan made in the x1.0 jet cannot be tracked without them
   EXPECT_TRUE(status->finished);
+  double max_excursion_m = 0.0;
+  if (ros::NodeHandle("~").getParam("max_excursion_m", max_excursion_m))
+    EXPECT_LE(summary->max_airspace_excursion, max_excursion_m);
   RecordProperty("final_position_error_m", std::to_string(summary->final_position_error));
   RecordProperty("max_airspace_excursion_m", std::to_string(summary->max_airspace_excursion));
   RecordProperty("replans", std::to_string(status->replans));

@@ -29,7 +29,8 @@ def run(*args, timeout=900):
 class Arguments(unittest.TestCase):
     def test_bad_arguments_are_rejected_with_a_message(self):
         for args in (["--sim-wind", "gale"], ["--wind-scale", "-1"], ["--controller", "pid"],
-                     ["--turbulence-mps", "1"], ["--seed", "-3"], ["--sim-wind", "file:"]):
+                     ["--turbulence-mps", "1"], ["--seed", "-3"], ["--sim-wind", "file:"],
+                     ["--first-plan-margin-m", "-5"]):
             r = run(*args)
             self.assertEqual(r.returncode, 2, args)
             self.assertIn("closed_loop: error:", r.stderr, args)

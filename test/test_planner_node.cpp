@@ -88,6 +88,7 @@ PlanAscentGoal goalOf(const PlanAscent::Request& r) {
   g.plan_only = r.plan_only;
   g.solver = r.solver;
   g.site_elevation = r.site_elevation;
+  g.airspace_margin = r.airspace_margin;
   return g;
 }
 
@@ -239,6 +240,24 @@ TEST(PlannerNode, PlansCase2WithinThePapersTolerances) {
   EXPECT_LE(max_east, 185000.0);
 }
 
+// airspace_margin moves the north and east bounds inward: case 2's plan, carried 146 km east by the
+// jet stream, keeps 70 km inside the 185 km bound (a flight that stays in the airspace in a jet
+// 20 % stronger than the forecast, docs/RESULTS.md "Flying the plan"), at a longer t_f.
+TEST(PlannerNode, AnAirspaceMarginKeepsThePlanThatFarInside) {
+  PlanAscent::Request req = request("case2");
+  req.plan_only = true;
+  req.max_solve_time = 60.0;
+  req.airspace_margin = 70000.0;
+  const PlanAscent::Response r = call(req);
+  ASSERT_TRUE(r.success) << r.message;
+  expectAtTarget(r);
+  double max_east = 0.0;
+  for (const auto& p : r.path.poses) max_east = std::max(max_east, p.pose.position.x);
+  EXPECT_LE(max_east, 185000.0 - 70000.0 + 1.0);
+  EXPECT_GT(max_east, 50000.0);
+  EXPECT_GT(r.final_time, 5.2 * 3600.0);  // case 2's own plan: 5.17 h
+}
+
 struct BadRequest {
   const char* what;
   const char* field;
@@ -291,6 +310,10 @@ const std::vector<BadRequest>& badRequests() {
       {"NaN site elevation", "site_elevation", [](PlanAscent::Request& r) { r.site_elevation = NAN; }},
       {"site elevation in orbit", "site_elevation", [](PlanAscent::Request& r) { r.site_elevation = 4e5; }},
       {"unknown wind profile", "wind", [](PlanAscent::Request& r) { r.wind = "profile:monsoon"; }},
+      {"negative airspace margin", "airspace_margin", [](PlanAscent::Request& r) { r.airspace_margin = -1.0; }},
+      {"NaN airspace margin", "airspace_margin", [](PlanAscent::Request& r) { r.airspace_margin = NAN; }},
+      {"airspace margin past the launch site", "airspace_margin",
+       [](PlanAscent::Request& r) { r.airspace_margin = 200000.0; }},
   };
   return bad;
 }

@@ -186,6 +186,7 @@ TEST(RosConversions, TheActionHasTheServicesFieldsAndConvertsLosslessly) {
   g.plan_only = true;
   g.solver = "ipopt";
   g.site_elevation = 87.0;
+  g.airspace_margin = 5000.0;
   const PlanAscent::Request q = rc::toRequest(g);
   EXPECT_EQ(q.scenario, "case3");
   EXPECT_TRUE(q.override_weights);
@@ -201,6 +202,7 @@ TEST(RosConversions, TheActionHasTheServicesFieldsAndConvertsLosslessly) {
   EXPECT_TRUE(q.plan_only);
   EXPECT_EQ(q.solver, "ipopt");
   EXPECT_EQ(q.site_elevation, 87.0);
+  EXPECT_EQ(q.airspace_margin, 5000.0);
 
   const Flight& f = flight();
   PlanResult plan = f.plan;

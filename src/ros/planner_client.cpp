@@ -33,7 +33,8 @@ bool PlannerClient::busy() const {
   return running_;
 }
 
-bool PlannerClient::request(const ReplanRequest& r, const std::string& wind_file, bool hold_wind) {
+bool PlannerClient::request(const ReplanRequest& r, const std::string& wind_file, bool hold_wind,
+                            double airspace_margin_m) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (running_) return false;
@@ -48,6 +49,7 @@ bool PlannerClient::request(const ReplanRequest& r, const std::string& wind_file
   // PlanAscent's wind: a file the planner reads, its ~wind_profile ('current') or the scenario's ("").
   srv.request.wind = !wind_file.empty() ? "file:" + wind_file : profile_published_ ? "current" : "";
   srv.request.hold_wind = hold_wind;
+  srv.request.airspace_margin = airspace_margin_m;
   srv.request.use_initial_state = true;
   const State& x = r.initial_state;
   srv.request.initial_speed = x(kSpeed);

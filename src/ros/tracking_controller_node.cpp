@@ -51,6 +51,9 @@ TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHand
   lockstep_ = pnh_.param("lockstep", true);
   plan_on_start_ = pnh_.param("plan_on_start", true);
   hold_wind_ = pnh_.param("hold_wind", false);
+  first_plan_margin_m_ = pnh_.param("first_plan_airspace_margin", 0.0);
+  if (!(std::isfinite(first_plan_margin_m_) && first_plan_margin_m_ >= 0.0))
+    throw std::invalid_argument("~first_plan_airspace_margin must be finite and >= 0");
   state_timeout_s_ = pnh_.param("state_timeout", 2.0);
   if (!(state_timeout_s_ > 0.0)) throw std::invalid_argument("~state_timeout must be positive");
   frame_id_ = pnh_.param<std::string>("frame_id", kDefaultFrameId);
@@ -192,7 +195,7 @@ void TrackingControllerNode::serve() {
   if (!controller_->hasPlan()) {
     if (plan_on_start_ && !first_plan_failed_ && !planner_->busy()) {
       if (std::optional<ReplanRequest> r = controller_->replanRequest(t, x)) {
-        planner_->request(*r, "", hold_wind_);
+        planner_->request(*r, "", hold_wind_, first_plan_margin_m_);
         last_event_ = "first plan requested from t = " + std::to_string(t) + " s";
         ROS_INFO_STREAM("tracking_controller: " << last_event_);
       }

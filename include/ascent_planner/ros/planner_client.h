@@ -53,8 +53,9 @@ class PlannerClient {
 
   /// Starts solving `r` in a worker thread, in the wind of `wind_file` (a CSV profile, read by the
   /// planner) if given, else in the profile last given to publishWindProfile, else in the
-  /// scenario's. False if a request is still running.
-  bool request(const ReplanRequest& r, const std::string& wind_file, bool hold_wind);
+  /// scenario's; `airspace_margin_m` is PlanAscent's airspace_margin. False if a request is still
+  /// running.
+  bool request(const ReplanRequest& r, const std::string& wind_file, bool hold_wind, double airspace_margin_m = 0.0);
   /// Gives the planner a wind profile (its ~wind_profile); later requests without a file use it.
   void publishWindProfile(const WindProfile& m);
   bool busy() const;

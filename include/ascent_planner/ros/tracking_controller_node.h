@@ -70,6 +70,8 @@ class TrackingControllerNode {
   std::unique_ptr<PlannerClient> planner_;
   std::shared_ptr<const AirshipDynamics> base_model_;
   bool lockstep_ = true, plan_on_start_ = true, hold_wind_ = false;
+  /// m: the first plan's airspace_margin (~first_plan_airspace_margin); replans have the scenario's.
+  double first_plan_margin_m_ = 0.0;
   double state_timeout_s_ = 2.0;
   std::string frame_id_;
 
