@@ -85,6 +85,7 @@ add_library(ascent_planner_core
   src/core/control/tracking_lqr.cpp
   src/core/control/tracking_controller.cpp
   src/core/control/wind_estimator.cpp
+  src/core/control/wind_margin.cpp
   src/core/sim/sim_wind.cpp
   src/core/sim/airship_simulator.cpp
   src/core/sim/flight_outcome.cpp)
@@ -207,6 +208,6 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(test_${t}_ros airship_sim_node tracking_controller_node ascent_planner_node
       ${PROJECT_NAME}_generate_messages_cpp)
   endforeach()
-  # The same loop with the first plan 70 km inside the airspace: it also asserts the airspace.
+  # The same loop with the first plan's margin for a forecast off by 20 %: it also asserts the airspace.
   add_rostest(test/closed_loop_margin.test DEPENDENCIES test_closed_loop_ros)
 endif()

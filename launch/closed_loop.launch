@@ -15,6 +15,9 @@
   <arg name="controller" default=""/>  <!-- open_loop | lqr | lqr_replan -->
   <!-- m: the first plan keeps this far inside the airspace's north and east bounds (0: none) -->
   <arg name="first_plan_airspace_margin" default=""/>
+  <!-- the forecast wind's strength may be off by this fraction: the first plan is made again inside
+       the airspace by the margin the LQR alone needs in the forecast times 1 +- it (0: off) -->
+  <arg name="wind_uncertainty" default=""/>
   <!-- lockstep: the simulator waits for each command (as fast as the loop runs, independent of
        the machine); time_factor caps simulated s per wall s (0: no cap; required without lockstep) -->
   <arg name="lockstep" default=""/>
@@ -58,6 +61,8 @@
     <param if="$(eval arg('controller') != '')" name="controller" type="str" value="$(arg controller)"/>
     <param if="$(eval arg('first_plan_airspace_margin') != '')" name="first_plan_airspace_margin" type="double"
            value="$(arg first_plan_airspace_margin)"/>
+    <param if="$(eval arg('wind_uncertainty') != '')" name="wind_uncertainty" type="double"
+           value="$(arg wind_uncertainty)"/>
     <param if="$(eval arg('lockstep') != '')" name="lockstep" type="bool" value="$(arg lockstep)"/>
     <param if="$(eval arg('frame_id') != '')" name="frame_id" type="str" value="$(arg frame_id)"/>
     <remap from="state" to="airship_sim/state"/>

@@ -1,7 +1,8 @@
 // rostest of the closed loop (test/closed_loop.test): case 2 flown with LQR and replanning in the
 // jet stream x1.2 reaches the station (issue 12's target: 500 m horizontally, 50 m in altitude).
-// With a private parameter ~max_excursion_m (test/closed_loop_margin.test: the first plan 70 km
-// inside the airspace) it also asserts the flight's largest excursion from the airspace.
+// With a private parameter ~max_excursion_m (test/closed_loop_margin.test: the first plan with
+// the margin for a forecast off by 20 %) it also asserts the flight's largest excursion from the
+// airspace.
 #include <mutex>
 #include <optional>
 

@@ -30,7 +30,7 @@ class Arguments(unittest.TestCase):
     def test_bad_arguments_are_rejected_with_a_message(self):
         for args in (["--sim-wind", "gale"], ["--wind-scale", "-1"], ["--controller", "pid"],
                      ["--turbulence-mps", "1"], ["--seed", "-3"], ["--sim-wind", "file:"],
-                     ["--first-plan-margin-m", "-5"]):
+                     ["--first-plan-margin-m", "-5"], ["--wind-uncertainty", "1.5"]):
             r = run(*args)
             self.assertEqual(r.returncode, 2, args)
             self.assertIn("closed_loop: error:", r.stderr, args)

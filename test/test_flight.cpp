@@ -13,6 +13,7 @@
 #include "ascent_planner/control/tracking_controller.h"
 #include "ascent_planner/control/tracking_lqr.h"
 #include "ascent_planner/control/wind_estimator.h"
+#include "ascent_planner/control/wind_margin.h"
 #include "ascent_planner/dynamics/numdiff.h"
 #include "ascent_planner/dynamics/rk4_integrator.h"
 #include "ascent_planner/dynamics/simulation.h"
@@ -214,6 +215,27 @@ TEST(TrackingLqr, FeedbackBeatsFeedForwardInAWindThePlanDidNotKnow) {
   EXPECT_GT(a.final_position_error_m, 5000.0);
   EXPECT_LT(b.final_position_error_m, 0.5 * a.final_position_error_m);
   EXPECT_LT(b.final_altitude_error_m, a.final_altitude_error_m);
+}
+
+// The first plan's margin for a forecast off by 20 %: case 2's plan, tracked by the LQR alone in
+// the jet x1.2, is carried beyond the 185 km bound (docs/RESULTS.md's table: 25.8 km); in the jet
+// x0.8 it stays inside. The margin is the plan's slack to that bound plus the crossing.
+TEST(WindMargin, IsThePlansSlackPlusWhereTheLqrAloneCrossesTheAirspace) {
+  TrackingControllerOptions o;
+  const Trajectory& plan = case2Plan();
+  const WindMargin m = windMargin(jetModel(), plan, case2(), o, 0.2);
+  double east = -INFINITY;
+  for (const State& x : plan.states) east = std::max(east, x(kEast));
+  const double slack = case2().bounds.east_max_m - east;
+  EXPECT_GT(slack, 30000.0);  // 146 km east at its farthest
+  EXPECT_GT(m.stronger_excursion_m, 10000.0);
+  EXPECT_LT(m.stronger_excursion_m, 40000.0);
+  EXPECT_EQ(m.weaker_excursion_m, 0.0);
+  EXPECT_NEAR(m.margin_m, slack + m.stronger_excursion_m, 1e-6);
+  EXPECT_EQ(windMargin(jetModel(), plan, case2(), o, 0.0).margin_m, 0.0);       // no uncertainty
+  EXPECT_EQ(windMargin(modelIn("none"), plan, case2(), o, 0.2).margin_m, 0.0);  // calm air scales to itself
+  EXPECT_THROW(windMargin(jetModel(), plan, case2(), o, 1.0), std::invalid_argument);
+  EXPECT_THROW(windMargin(jetModel(), plan, case2(), o, -0.1), std::invalid_argument);
 }
 
 TEST(TrackingController, ParsesTheControllerNames) {

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include <unistd.h>
 
 #include "ascent_planner/FeedbackGains.h"
 #include "ascent_planner/TrackingStatus.h"
+#include "ascent_planner/control/wind_margin.h"
 #include "ascent_planner/environment/tabulated_wind.h"
 #include "ascent_planner/io/scenario_loader.h"
 #include "ascent_planner/io/wind_profile_loader.h"
@@ -54,6 +56,9 @@ TrackingControllerNode::TrackingControllerNode(ros::NodeHandle nh, ros::NodeHand
   first_plan_margin_m_ = pnh_.param("first_plan_airspace_margin", 0.0);
   if (!(std::isfinite(first_plan_margin_m_) && first_plan_margin_m_ >= 0.0))
     throw std::invalid_argument("~first_plan_airspace_margin must be finite and >= 0");
+  wind_uncertainty_ = pnh_.param("wind_uncertainty", 0.0);
+  if (!(wind_uncertainty_ >= 0.0 && wind_uncertainty_ < 1.0))
+    throw std::invalid_argument("~wind_uncertainty must be in [0, 1)");
   state_timeout_s_ = pnh_.param("state_timeout", 2.0);
   if (!(state_timeout_s_ > 0.0)) throw std::invalid_argument("~state_timeout must be positive");
   frame_id_ = pnh_.param<std::string>("frame_id", kDefaultFrameId);
@@ -139,9 +144,41 @@ void TrackingControllerNode::adopt(const Trajectory& plan, double start_time_s, 
   ROS_INFO_STREAM("tracking_controller: " << last_event_);
 }
 
+bool TrackingControllerNode::planFirstPlanWithMargin(const ReplanRequest& req, const Trajectory& plan) {
+  if (!(wind_uncertainty_ > 0.0) || nominal_first_plan_ || controller_->hasPlan()) return false;
+  WindMargin m;
+  try {
+    m = windMargin(base_model_, plan, scenario_, options_, wind_uncertainty_);
+  } catch (const std::invalid_argument& e) {
+    ROS_WARN_STREAM("tracking_controller: no wind margin for the first plan: " << e.what());
+    return false;
+  }
+  std::ostringstream what;
+  what << "the first plan tracked by the LQR alone in the forecast x" << 1.0 + wind_uncertainty_ << " and x"
+       << 1.0 - wind_uncertainty_ << " leaves the airspace by " << m.stronger_excursion_m << " m and "
+       << m.weaker_excursion_m << " m";
+  if (!(m.margin_m > 0.0)) {
+    ROS_INFO_STREAM("tracking_controller: " << what.str() << ": it is flown");
+    return false;
+  }
+  const double margin = first_plan_margin_m_ + m.margin_m;
+  if (!planner_->request(req, "", hold_wind_, margin)) return false;
+  nominal_first_plan_ = plan;
+  last_event_ = what.str() + ": planned again " + std::to_string(margin) + " m inside it";
+  ROS_INFO_STREAM("tracking_controller: " << last_event_);
+  return true;
+}
+
 void TrackingControllerNode::collectPlans() {
   if (std::optional<PlannerClient::Answer> a = planner_->takeAnswer()) {
     const std::optional<ReplanRequest> req = controller_->outstanding();
+    if (req && req->id == a->id && a->success && planFirstPlanWithMargin(*req, a->plan)) return;
+    if (req && req->id == a->id && !a->success && nominal_first_plan_ && !controller_->hasPlan()) {
+      ROS_WARN_STREAM("tracking_controller: the first plan with the wind margin failed ("
+                      << a->message << "): the first plan is flown");
+      a->success = true;
+      a->plan = *nominal_first_plan_;
+    }
     std::string why;
     if (req && req->id == a->id && controller_->completeReplan(a->id, a->success ? &a->plan : nullptr, &why)) {
       const TrackingLqr* lqr = controller_->latestLqr();

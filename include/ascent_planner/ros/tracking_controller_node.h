@@ -53,6 +53,9 @@ class TrackingControllerNode {
   void onTimer(const ros::WallTimerEvent&);
   /// Takes planner answers and topic plans; returns true if a plan was adopted.
   void collectPlans();
+  /// With ~wind_uncertainty, the answer to the first plan's request: true when it needs a wind
+  /// margin (windMargin) and the plan was asked for again with it (the answer to that is flown).
+  bool planFirstPlanWithMargin(const ReplanRequest& req, const Trajectory& plan);
   /// Answers the last state if it has not been answered and may be now.
   void serve();
   void adopt(const Trajectory& plan, double start_time_s, const std::string& origin);
@@ -72,6 +75,12 @@ class TrackingControllerNode {
   bool lockstep_ = true, plan_on_start_ = true, hold_wind_ = false;
   /// m: the first plan's airspace_margin (~first_plan_airspace_margin); replans have the scenario's.
   double first_plan_margin_m_ = 0.0;
+  /// ~wind_uncertainty: the forecast's strength may be off by this fraction; the first plan is made
+  /// again inside the airspace by windMargin's margin when it needs one (0: off).
+  double wind_uncertainty_ = 0.0;
+  /// The first plan as first planned, while the one with windMargin's margin is being planned (it
+  /// is flown if that one fails).
+  std::optional<Trajectory> nominal_first_plan_;
   double state_timeout_s_ = 2.0;
   std::string frame_id_;
 
