@@ -355,6 +355,29 @@ TEST(ScenarioValidation, AnglesMustBeFiniteAndAreWrapped) {
   EXPECT_NEAR(sc.boundary.initial(kHeading), 2 * kPi - 1.0, 1e-15);
 }
 
+// PlanAscent's airspace_margin: the north and east bounds move inward by the margin on every side,
+// and a margin that leaves the launch point or the station outside is refused naming the field.
+TEST(ScenarioValidation, AnAirspaceMarginMovesTheHorizontalBoundsInward) {
+  Scenario sc = case2In("jet_stream");
+  const ConstraintBounds before = sc.bounds;
+  tightenAirspace(sc, 70000.0);
+  EXPECT_EQ(sc.bounds.east_max_m, before.east_max_m - 70000.0);
+  EXPECT_EQ(sc.bounds.east_min_m, before.east_min_m + 70000.0);
+  EXPECT_EQ(sc.bounds.north_max_m, before.north_max_m - 70000.0);
+  EXPECT_EQ(sc.bounds.north_min_m, before.north_min_m + 70000.0);
+  EXPECT_EQ(sc.bounds.altitude_max_m, before.altitude_max_m);  // the vertical bounds stay
+  EXPECT_EQ(scenarioError(sc), "");
+  for (const double bad : {-1.0, double(NAN), double(INFINITY), 190000.0}) {
+    Scenario t = case2In("jet_stream");
+    try {
+      tightenAirspace(t, bad);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("airspace_margin", 0), 0u) << e.what();
+    }
+  }
+}
+
 TEST(Sounding, ImplausibleValuesAreRejectedWithTheirLine) {
   const std::string ok1 = " 1000.0    100   10.0    5.0     70   5.00    270     20  283.0  298.0  284.0";
   auto err = [&](const std::string& row2) { return errorOf([&] { parseSounding(sounding({ok1, row2}), "t"); }); };

@@ -184,28 +184,6 @@ void PlannerNode::windProfile(const WindProfile::ConstPtr& m) {
                                                  << m->altitude.back() << " m; requests use it with wind: 'current'");
 }
 
-namespace {
-/// The request's airspace_margin: the horizontal box of Eq. 26 moved `margin` m inward on every
-/// side (a plan that keeps clear of the bounds, e.g. for a wind stronger than the forecast).
-/// @throws std::invalid_argument naming the field when it is not finite and >= 0, or leaves the
-///         initial state or the station outside.
-void tightenAirspace(Scenario& s, double margin) {
-  if (!std::isfinite(margin) || margin < 0.0) throw std::invalid_argument("airspace_margin must be finite and >= 0");
-  ConstraintBounds& b = s.bounds;
-  b.north_min_m += margin;
-  b.north_max_m -= margin;
-  b.east_min_m += margin;
-  b.east_max_m -= margin;
-  const BoundaryConditions& bc = s.boundary;
-  const auto inside = [&b](double north, double east) {
-    return north >= b.north_min_m && north <= b.north_max_m && east >= b.east_min_m && east <= b.east_max_m;
-  };
-  if (!inside(bc.initial(kNorth), bc.initial(kEast)) || !inside(bc.target_north_m, bc.target_east_m))
-    throw std::invalid_argument("airspace_margin: " + std::to_string(margin) +
-                                " m leaves the initial state or the station outside the airspace");
-}
-}  // namespace
-
 Scenario PlannerNode::scenarioFor(const PlanAscent::Request& req) const {
   const std::string name = req.scenario.empty() ? default_scenario_ : req.scenario;
   Scenario s;

@@ -31,6 +31,12 @@ ScenarioSet parseScenarios(const std::string& yaml_text, const PlannerConfig& ba
 /// @throws std::invalid_argument naming the field.
 void validateScenario(Scenario& s, const PlannerConfig& config);
 
+/// The horizontal box of Eq. 26 (north and east bounds) moved margin_m inward on every side: a
+/// plan that keeps clear of the bounds (PlanAscent's airspace_margin, e.g. for a wind stronger
+/// than the forecast). @throws std::invalid_argument naming airspace_margin when the margin is not
+/// finite and >= 0, or leaves the initial state or the station outside.
+void tightenAirspace(Scenario& s, double margin_m);
+
 /// The environment the scenario flies in: makeEnvironment(config, s.wind, s.site_elevation_m).
 /// @throws InputError for an unknown wind or a bad file, std::invalid_argument for a bad site.
 FlightEnvironment makeEnvironment(const PlannerConfig& config, const Scenario& s);

@@ -113,6 +113,22 @@ FlightEnvironment makeEnvironment(const PlannerConfig& config, const Scenario& s
   return makeEnvironment(config, s.wind, s.site_elevation_m);
 }
 
+void tightenAirspace(Scenario& s, double margin) {
+  if (!std::isfinite(margin) || margin < 0.0) throw std::invalid_argument("airspace_margin must be finite and >= 0");
+  ConstraintBounds& b = s.bounds;
+  b.north_min_m += margin;
+  b.north_max_m -= margin;
+  b.east_min_m += margin;
+  b.east_max_m -= margin;
+  const BoundaryConditions& bc = s.boundary;
+  const auto inside = [&b](double north, double east) {
+    return north >= b.north_min_m && north <= b.north_max_m && east >= b.east_min_m && east <= b.east_max_m;
+  };
+  if (!inside(bc.initial(kNorth), bc.initial(kEast)) || !inside(bc.target_north_m, bc.target_east_m))
+    throw std::invalid_argument("airspace_margin: " + std::to_string(margin) +
+                                " m leaves the initial state or the station outside the airspace");
+}
+
 void validateScenario(Scenario& s, const PlannerConfig& config) {
   auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
   auto num = [](double v) {
