@@ -148,7 +148,9 @@ bool TrackingControllerNode::planFirstPlanWithMargin(const ReplanRequest& req, c
   if (!(wind_uncertainty_ > 0.0) || nominal_first_plan_ || controller_->hasPlan()) return false;
   WindMargin m;
   try {
-    m = windMargin(base_model_, plan, scenario_, options_, wind_uncertainty_);
+    // In the wind the plans are made in: the scenario's, or the last ~wind_profile.
+    m = windMargin(std::make_shared<AirshipDynamics>(controller_->model()), plan, scenario_, options_,
+                   wind_uncertainty_);
   } catch (const std::invalid_argument& e) {
     ROS_WARN_STREAM("tracking_controller: no wind margin for the first plan: " << e.what());
     return false;
