@@ -159,11 +159,13 @@ bool TrackingControllerNode::planFirstPlanWithMargin(const ReplanRequest& req, c
   what << "the first plan tracked by the LQR alone in the forecast x" << 1.0 + wind_uncertainty_ << " and x"
        << 1.0 - wind_uncertainty_ << " leaves the airspace by " << m.stronger_excursion_m << " m and "
        << m.weaker_excursion_m << " m";
-  if (!(m.margin_m > 0.0)) {
+  // m.margin_m is measured from the whole airspace: the first plan's own margin (by hand) is
+  // already in the plan's slack, and only a larger one is worth a second plan.
+  if (!(m.margin_m > first_plan_margin_m_)) {
     ROS_INFO_STREAM("tracking_controller: " << what.str() << ": it is flown");
     return false;
   }
-  const double margin = first_plan_margin_m_ + m.margin_m;
+  const double margin = m.margin_m;
   if (!planner_->request(req, "", hold_wind_, margin)) return false;
   nominal_first_plan_ = plan;
   last_event_ = what.str() + ": planned again " + std::to_string(margin) + " m inside it";

@@ -54,7 +54,8 @@ class TrackingControllerNode {
   /// Takes planner answers and topic plans; returns true if a plan was adopted.
   void collectPlans();
   /// With ~wind_uncertainty, the answer to the first plan's request: true when it needs a wind
-  /// margin (windMargin) and the plan was asked for again with it (the answer to that is flown).
+  /// margin (windMargin) larger than ~first_plan_airspace_margin and the plan was asked for again
+  /// with it (the answer to that is flown).
   bool planFirstPlanWithMargin(const ReplanRequest& req, const Trajectory& plan);
   /// Answers the last state if it has not been answered and may be now.
   void serve();
