@@ -13,6 +13,7 @@
 
 #include "ascent_planner/environment/scaled_wind.h"
 #include "ascent_planner/planner/ascent_planner.h"
+#include "ascent_planner/transcription/multiple_shooting.h"
 #include "test_helpers.h"
 
 using namespace ascent_planner;
@@ -196,6 +197,31 @@ TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
   EXPECT_EQ(solve->nodes, 201);
   EXPECT_EQ(findStage(r, "solve_screened"), nullptr) << stagesSummary(r.stages);
   EXPECT_LE(r.final_time_s, c2.final_time_s);
+}
+
+// A coarse grid (here case 1's coarse solve, 6 RK4 steps per control interval) has its
+// intermediate path rows at every second step: its plan only starts the requested grid, which has
+// a row at every step, and its iterations are mostly MUMPS factorizing one KKT row per row.
+TEST(Planner, ACoarseGridHasItsPathRowsAtEverySecondStep) {
+  const PlanResult& r = planFor("case1");
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_FALSE(r.stages.empty());
+  const StageReport& coarse = r.stages.front();
+  ASSERT_EQ(coarse.name, "coarse") << stagesSummary(r.stages);
+  const int spi = coarse.steps / (coarse.nodes - 1);
+  ASSERT_EQ(spi % 2, 0) << "the test needs a coarse grid of an even number of steps per interval: " << spi;
+  TranscriptionOptions to;
+  to.nodes = coarse.nodes;
+  to.steps_per_interval = spi;
+  to.path_rows = PathRows::kEveryStep;
+  to.path_row_stride = 2;
+  const AirshipDynamics model = test::modelFor(r.scenario);
+  EXPECT_EQ(coarse.rows, MultipleShooting(model, r.scenario, to).numConstraints());
+  to.path_row_stride = 1;
+  EXPECT_LT(coarse.rows, MultipleShooting(model, r.scenario, to).numConstraints());
+  const StageReport* solve = findStage(r, "solve");
+  ASSERT_NE(solve, nullptr);
+  EXPECT_GT(solve->rows, coarse.rows);  // the requested grid: 1000 steps, a row at every one
 }
 
 // A grid four times finer than the default (100 RK4 steps per control interval) has its path rows
@@ -650,32 +676,36 @@ TEST(Planner, AnEnergyWeightedRequestNoStartPlansIsPlannedFromItsMinimumTimeTwin
   EXPECT_NEAR(r.cost, sc.xi * r.final_time_s + sc.eta * r.energy, 1e-6 * r.cost);
 }
 
-// A jet-stream station (`sweep --seed 8`'s station_jet_0: 15.1 km up, 31.3 km S, 14.7 km W,
-// arriving at 294 deg, minimum time) that no start of its own plans: the station moved 10 m
-// toward the launch point plans, and from that plan the request itself plans, verified on its own
-// station.
+// A jet-stream station (`sweep --seed 4`'s station_jet_18: 16.9 km up, 2.2 km S, 51.3 km E,
+// arriving at 64 deg, eta 10) that no start of its own plans, nor its minimum-time twin (eta 0):
+// the station moved 10 m toward the launch point plans, and from that plan the request itself
+// plans, verified on its own station.
 TEST(Planner, AStationNoStartPlansIsPlannedFromTheStationTenMetresAway) {
-  const PlanResult r = planStation(test::scenarios().get("case2"), 15088.915506142061, -31267.251391842758,
-                                   -14697.962844673697, 5.1299775468754971, 2.6537083963240331);
+  Scenario sc = test::scenarios().get("case2");
+  sc.eta = 10.0;
+  const PlanResult r = planStation(sc, 16889.213330423325, -2224.8067944666327, 51289.033266656654, 1.1146872246008019,
+                                   0.96150486549516923);
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
   EXPECT_EQ(r.message.rfind("from a plan of the station moved 10 m toward the start", 0), 0u) << r.message;
-  expectPlannedFromRelatedRequest(r, "displaced_", 15088.915506142061, -31267.251391842758, -14697.962844673697);
-  // Minimum time already: no twin to plan first.
-  for (const StageReport& st : r.stages) EXPECT_EQ(st.name.find("min_time_"), std::string::npos) << st.name;
+  expectPlannedFromRelatedRequest(r, "displaced_", 16889.213330423325, -2224.8067944666327, 51289.033266656654);
+  // The twin came first and did not plan: its stages are among the failed attempts before.
+  EXPECT_TRUE(std::any_of(r.stages.begin(), r.stages.end(), [](const StageReport& st) {
+    return startsWith(st.name, "direct_min_time_");
+  })) << stagesSummary(r.stages);
 }
 
-// A calm-air station (`sweep --seed 2`'s station_calm_17: 21.6 km up, 10.6 km S, 15.7 km E) whose
-// coarse solve from the guess fails Ipopt's restoration with the exact Hessian: with no wind
+// A calm-air station (`sweep --seed 3`'s station_calm_17: 17.9 km up, 3.1 km N, 9.0 km W) whose
+// coarse solve from the guess fails with the exact Hessian (it diverges): with no wind
 // continuation to follow, the coarse solve is tried again with the limited-memory Hessian, and the
 // request plans.
 TEST(Planner, ACalmAirStationWhoseCoarseSolveFailsPlansWithTheLimitedMemoryHessian) {
   Scenario calm = test::scenarios().get("case2");
   calm.wind = "none";
   calm.eta = 1.0;
-  const PlanResult r = planStation(calm, 21610.944046480407, -10590.427107618976, 15701.118750990674, 2.14829397636468,
-                                   2.3982474632438731);
+  const PlanResult r = planStation(calm, 17893.204941490701, 3133.3199620390442, -9032.4059055032194,
+                                   5.1508342315335165, 3.5894879165272089);
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);

@@ -16,6 +16,7 @@ nlohmann::json planJson(const PlanResult& r) {
                       {"detail", s.detail},
                       {"nodes", s.nodes},
                       {"steps", s.steps},
+                      {"rows", s.rows},
                       {"iterations", s.iterations},
                       {"final_time_s", s.final_time_s},
                       {"max_violation", s.max_violation},

@@ -143,6 +143,9 @@ struct StageReport {
   std::string detail;  ///< the backend's words or the reason
   int nodes = 0;
   int steps = 0;  ///< RK4 steps of the phase's grid
+  /// Constraint rows of the phase's NLP: the defects, the terminal conditions and the path rows
+  /// (a coarse grid's are at every few steps, the requested grid's at every step)
+  int rows = 0;
   int iterations = 0;
   double final_time_s = 0.0;
   double max_violation = 0.0;  ///< scaled, at the end of the phase

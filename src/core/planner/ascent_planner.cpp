@@ -144,19 +144,40 @@ int pathRowStride(int spi) {
   return k;
 }
 
+/// RK4 steps per control interval of the requested grid: at least min_total_steps in all, and a
+/// multiple of the path rows' stride (pathRowStride) that this many steps need.
+int stepsPerInterval(const PlanOptions& o) {
+  const int spi = (o.min_total_steps + o.nodes - 2) / (o.nodes - 1);
+  const int k = (spi + kMaxRowStepsPerInterval - 1) / kMaxRowStepsPerInterval;
+  return k * ((spi + k - 1) / k);
+}
+
+/// RK4 steps between two intermediate path rows of a coarse grid (one of fewer steps per control
+/// interval than the requested grid's: the coarse solve, a continuation's steps) of `spi` steps
+/// per interval: kCoarseRowStride where it divides `spi`, else 1 (the stride divides a segment's
+/// steps). A coarse grid's plan only starts the requested grid, which has a row at every step
+/// (kMaxRowStepsPerInterval), and most of a coarse iteration is MUMPS factorizing, on one core,
+/// a KKT system of a row per step and path constraint (docs/BENCHMARKS.md "Sparser rows on the
+/// coarse grids": 2 against 1 and 3, measured).
+constexpr int kCoarseRowStride = 2;
+int coarseRowStride(int spi) { return spi % kCoarseRowStride == 0 ? kCoarseRowStride : 1; }
+
 /// An optimization grid of `steps_per_interval` RK4 steps per control interval.
 TranscriptionOptions transcriptionOptions(const PlanOptions& o, int steps_per_interval) {
   TranscriptionOptions to;
   to.nodes = o.nodes;
   to.steps_per_interval = steps_per_interval;
   to.path_rows = o.backend == SolverBackend::kIpopt ? PathRows::kEveryStep : PathRows::kIntervalEnvelope;
-  if (to.path_rows == PathRows::kEveryStep) to.path_row_stride = pathRowStride(steps_per_interval);
+  if (to.path_rows == PathRows::kEveryStep)
+    to.path_row_stride = steps_per_interval < stepsPerInterval(o)
+                             ? std::max(pathRowStride(steps_per_interval), coarseRowStride(steps_per_interval))
+                             : pathRowStride(steps_per_interval);
   return to;
 }
 
 void report(PlanContext& c, const std::string& name, const MultipleShooting& nlp, const SolverResult& sr) {
-  c.result.stages.push_back({name, toString(sr.status), sr.detail, nlp.nodes(), nlp.totalSteps(), sr.iterations,
-                             nlp.finalTime(sr.z), sr.max_violation, sr.solve_time_s});
+  c.result.stages.push_back({name, toString(sr.status), sr.detail, nlp.nodes(), nlp.totalSteps(), nlp.numConstraints(),
+                             sr.iterations, nlp.finalTime(sr.z), sr.max_violation, sr.solve_time_s});
   c.result.iterations += sr.iterations;
   c.result.evaluations += sr.evaluations;
 }
@@ -182,14 +203,6 @@ int coarseNodes(const PlanOptions& o, double t_f, int spi) {
   if (coarseStepsPerInterval(o, t_f, spi) < spi) return o.nodes;
   const int fewer = (o.nodes - 2) / kCoarseDivisor + 2;  // 1 + ceil((nodes - 1) / kCoarseDivisor)
   return fewer >= kCoarseMinNodes ? fewer : o.nodes;
-}
-
-/// RK4 steps per control interval of the requested grid: at least min_total_steps in all, and a
-/// multiple of the path rows' stride (pathRowStride) that this many steps need.
-int stepsPerInterval(const PlanOptions& o) {
-  const int spi = (o.min_total_steps + o.nodes - 2) / (o.nodes - 1);
-  const int k = (spi + kMaxRowStepsPerInterval - 1) / kMaxRowStepsPerInterval;
-  return k * ((spi + k - 1) / k);
 }
 
 /// Scaled constraint tolerance (Ipopt's `constr_viol_tol`) of every Ipopt stage: 1e-5 is 0.1 m of
@@ -743,7 +756,8 @@ std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& 
      << p.polish.iterations << " Gauss-Newton steps; " << (v ? v->summary() : "defects not met")
      << (p.detail.empty() ? "" : "; " + p.detail);
   c.result.stages.push_back({"refine", ok ? "REFINED" : "REFINE_FAILED", st.str(), p.nlp->nodes(), p.nlp->totalSteps(),
-                             p.polish.iterations, p.nlp->finalTime(p.z), p.polish.final_violation, secondsSince(t0)});
+                             p.nlp->numConstraints(), p.polish.iterations, p.nlp->finalTime(p.z),
+                             p.polish.final_violation, secondsSince(t0)});
   if (!ok) return std::nullopt;
   return std::make_pair(std::move(p), std::move(*v));
 }
