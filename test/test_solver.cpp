@@ -201,7 +201,7 @@ TEST(Planner, ManyNodesOnFewStepsStartFromACoarseGridOfFewerNodes) {
 
 // A coarse grid (here case 1's coarse solve, 6 RK4 steps per control interval) has its
 // intermediate path rows at every second step: its plan only starts the requested grid, which has
-// a row at every step, and its iterations are mostly MUMPS factorizing one KKT row per row.
+// a row at every step, and its iterations are mostly MUMPS factorizing a KKT row per path row.
 TEST(Planner, ACoarseGridHasItsPathRowsAtEverySecondStep) {
   const PlanResult& r = planFor("case1");
   ASSERT_TRUE(r.success) << r.message;

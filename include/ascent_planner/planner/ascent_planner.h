@@ -144,7 +144,8 @@ struct StageReport {
   int nodes = 0;
   int steps = 0;  ///< RK4 steps of the phase's grid
   /// Constraint rows of the phase's NLP: the defects, the terminal conditions and the path rows
-  /// (a coarse grid's are at every few steps, the requested grid's at every step)
+  /// (a coarse grid's at every second RK4 step where its steps per interval are even, the
+  /// requested grid's at every step)
   int rows = 0;
   int iterations = 0;
   double final_time_s = 0.0;
