@@ -1,11 +1,13 @@
 // rostest integration tests of the ascent_planner node (launched by test/planner_node.test).
 //
-// Timing: plans take 10-60 s on a 2-core machine today and will take < 1 s with the coming
-// solver. Only the busy and cancel tests need a solve that lasts: they use slowRequest(), whose
-// every iteration costs four times a default one (4000 RK4 steps), so that it stays seconds long
-// with a much faster solver, while an iteration stays short enough (~0.07 s today) for a cancel
-// to be honoured within 0.5 s. More nodes would slow it too, but SLSQP's dense QP makes one
-// iteration take seconds at 201 nodes, longer than the cancel may take.
+// Timing: a default plan takes ~1 s on a 2-core machine. Only the busy and cancel tests need a
+// solve that lasts: they use slowRequest(), case 1 on 8000 RK4 steps (8x the default; ~4.7 s,
+// its coarse solve 106 iterations of ~0.03 s on 1600 steps, measured on 2026-12-24), so that it
+// stays seconds long, while an iteration stays short enough for a cancel to be honoured within
+// 0.5 s. On 4000 steps it took 3.8 s before the coarse grids' rows were thinned to every second
+// step, 1.4 s since: too short for the cancel test's four feedback messages (every 0.5 s). More
+// nodes would slow it too, but SLSQP's dense QP makes one iteration take seconds at 201 nodes,
+// longer than the cancel may take.
 #include <atomic>
 #include <cmath>
 #include <iostream>
@@ -55,7 +57,7 @@ PlanAscent::Request request(const std::string& scenario) {
 PlanAscent::Request slowRequest() {
   PlanAscent::Request r = request("case1");
   r.nodes = 41;
-  r.steps = 4000;
+  r.steps = 8000;
   r.plan_only = true;
   return r;
 }
