@@ -60,11 +60,11 @@ struct SolverOptions {
   /// own limit); more end the solve as a numerical failure. SLSQP has no restoration phase.
   int max_restoration_iterations = -1;
   /// Ipopt only: a (scaled) dual infeasibility beyond this ends the solve as a numerical failure,
-  /// "diverging": multipliers without bound on degenerate rows. Measured (docs/BENCHMARKS.md
-  /// "Diverging solves"): converging solves stay below 2e7, none beyond 1e10 recovered, and their
-  /// next inertia corrections can take tens of seconds in one iteration (MUMPS growing its
+  /// "diverging": multipliers without bound on degenerate rows. Converging solves stay below 2e7
+  /// (docs/BENCHMARKS.md "Diverging solves", "A lower divergence cut"); a solve beyond is failing,
+  /// and its next inertia corrections can take tens of seconds in one iteration (MUMPS growing its
   /// workspace 500-fold), past any time limit, which Ipopt checks only between iterations.
-  double max_dual_infeasibility = 1e10;
+  double max_dual_infeasibility = 1e8;
   /// Use the problem's exact Hessian when it has one; otherwise (or false) a limited-memory
   /// quasi-Newton approximation.
   bool exact_hessian = true;
