@@ -61,7 +61,7 @@ struct SolverOptions {
   int max_restoration_iterations = -1;
   /// Ipopt only: a (scaled) dual infeasibility beyond this ends the solve as a numerical failure,
   /// "diverging": multipliers without bound on degenerate rows. Converging solves stay below 2e7
-  /// (docs/BENCHMARKS.md "Diverging solves", "A lower divergence cut"); a solve beyond is failing,
+  /// (docs/BENCHMARKS.md "Diverging solves", "A lower divergence cut"); one beyond 1e8 is failing,
   /// and its next inertia corrections can take tens of seconds in one iteration (MUMPS growing its
   /// workspace 500-fold), past any time limit, which Ipopt checks only between iterations.
   double max_dual_infeasibility = 1e8;
