@@ -217,6 +217,59 @@ class ReproducePaper(unittest.TestCase):
             self.assertAlmostEqual(east[1], max(cols["east_m"]) / 1e3, places=1)
 
 
+class SweepRoutes(unittest.TestCase):
+    """scripts/sweep_routes: each request of a sweep's progress lines sorted by the route that planned it."""
+
+    LOG = "\n".join([
+        "[sweep] 1/6 station_jet_0: SUCCESS in 1.5 s (coarse CONVERGED 60 it 0.9 s, violation 1e-06; "
+        "solve CONVERGED 20 it 0.4 s, violation 1e-06; refine REFINED 5 it 0.2 s, violation 1e-12)",
+        "[sweep] 2/6 station_calm_1: SUCCESS in 0.5 s (coarse CONVERGED 60 it 0.3 s, violation 1e-06)",
+        "[sweep] 3/6 station_jet_2: SUCCESS in 9 s (direct_wind_0 CONVERGED 40 it 0.3 s, violation 1e-06; "
+        "direct_wind_0.5 IRREPRODUCIBLE 80 it 0.7 s, violation 1e-06; into_wind_wind_0 CONVERGED 30 it 0.2 s, "
+        "violation 1e-06; heading_0 CONVERGED 20 it 0.2 s, violation 1e-06; solve CONVERGED 20 it 0.3 s, "
+        "violation 1e-06; refine REFINED 5 it 0.1 s, violation 1e-12)",
+        "[sweep] 4/6 station_jet_4: SUCCESS in 6 s (direct_wind_0 CONVERGED 40 it 0.3 s, violation 1e-06; "
+        "direct_wind_1 CONVERGED 80 it 0.7 s, violation 1e-06; direct_solve CONVERGED 20 it 0.3 s, violation "
+        "1e-06; direct_refine REFINE_FAILED 5 it 0.1 s, violation 1e-12; direct_refine REFINE_FAILED 5 it 0.2 s, "
+        "violation 1e-12; upwind_coarse NUMERICAL_FAILURE 10 it 0.1 s, violation 3; coarse CONVERGED 60 it "
+        "0.9 s, violation 1e-06; solve CONVERGED 20 it 0.4 s, violation 1e-06; refine REFINED 5 it 0.2 s, "
+        "violation 1e-12)",
+        "[sweep] 5/6 station_jet_6: VERIFICATION_FAILED in 20 s (wind_0 CONVERGED 40 it 0.3 s, violation 1e-06; "
+        "wind_0.5 ITERATION_LIMIT 150 it 1.2 s, violation 0.5; into_wind_wind_0 CONVERGED 30 it 0.2 s, "
+        "violation 1e-06)",
+        "[sweep] 6/6 station_jet_0_replan_25: SUCCESS in 0.2 s (solve CONVERGED 8 it 0.2 s, violation 1e-06)",
+        ""])
+
+    def routes(self, *args):
+        with tempfile.NamedTemporaryFile("w", suffix=".log", delete=False) as f:
+            f.write(self.LOG)
+        try:
+            return subprocess.run([PY, os.path.join(ROOT, "scripts", "sweep_routes"), *args, f.name],
+                                  capture_output=True, text=True)
+        finally:
+            os.unlink(f.name)
+
+    def test_each_jet_stream_station_has_its_route(self):
+        r = self.routes()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = {l.split("|")[1].strip(): l.split("|") for l in r.stdout.splitlines() if l.startswith("| ")}
+        self.assertEqual(rows["first start"][2].strip(), "1")
+        self.assertEqual(rows["later start, first stopped on an irreproducible branch"][2].strip(), "1")
+        self.assertEqual(rows["later start, first converged but refused"][2].strip(), "1")
+        self.assertEqual(rows["later start, first failed"][2].strip(), "1")
+        all_row = rows["all"]
+        self.assertEqual(all_row[2].strip(), "4")  # the calm station and the replan are not station_jet_<n>
+        self.assertEqual(all_row[3].strip(), "3")  # planned
+        self.assertAlmostEqual(float(all_row[4]), 36.5)
+        # The first start's seconds of the refused one: its direct_* stages.
+        self.assertAlmostEqual(float(rows["later start, first converged but refused"][7]), 1.6)
+
+    def test_a_category_with_no_requests_fails_with_a_message(self):
+        r = self.routes("--category", "sounding")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("no sounding requests", r.stderr)
+
+
 class MidflightRequests(unittest.TestCase):
     HEADER = ("time_s,speed_mps,gamma_rad,heading_rad,north_m,east_m,altitude_m,throttle,thrust_n,alpha_rad,"
               "bank_rad,wind_north_mps,wind_east_mps")

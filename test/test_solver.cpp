@@ -519,6 +519,33 @@ TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithANodeAtEveryStep) {
   EXPECT_NEAR(r.cost, r.scenario.xi * r.final_time_s + r.scenario.eta * r.energy, 1e-6 * r.cost);
 }
 
+// A jet-stream station (`sweep --seed 4`'s station_jet_2: 15.0 km up, 8.7 km N, 16.6 km W,
+// arriving at 217 deg, eta 1) below the jet's core, where the wind is stronger than the airship.
+// The wind continuation from calm air converges, part of the way to the full wind, to a plan whose
+// controls, replayed from the start, end tens of kilometres from the station: a branch the jet's
+// wind-shear instability makes irreproducible, whose plan (a 9.1 h flight) the verifier refused
+// after the requested grid and two refinements before. The continuation stops at that step, and
+// the plan arriving into the wind, turned to the request's heading, plans the request.
+TEST(Planner, AWindContinuationStopsOnABranchItsReplayDoesNotReproduce) {
+  const PlanResult r = planStation(test::scenarios().get("case3"), 15041.27320047353, 8682.7790233591222,
+                                   -16620.439006118293, deg2rad(217.48749741213962), deg2rad(141.03583036432582));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  EXPECT_EQ(r.message.rfind("from a plan arriving into the wind (", 0), 0u) << r.message;
+  // The guidance law's route is its wind continuation alone: no requested grid, no refinement.
+  std::vector<const StageReport*> direct;
+  for (const StageReport& st : r.stages)
+    if (startsWith(st.name, "direct_")) direct.push_back(&st);
+  ASSERT_GE(direct.size(), 2u) << stagesSummary(r.stages);
+  for (const StageReport* st : direct) EXPECT_TRUE(startsWith(st->name, "direct_wind_")) << stagesSummary(r.stages);
+  // It ends on a step with wind whose solve converged, and says why it went no further.
+  const StageReport& stop = *direct.back();
+  EXPECT_NE(stop.name, "direct_wind_0") << stagesSummary(r.stages);
+  EXPECT_EQ(stop.status, "IRREPRODUCIBLE") << stagesSummary(r.stages);
+  EXPECT_NE(stop.detail.find("a branch the replay does not reproduce"), std::string::npos) << stop.detail;
+}
+
 // A request from a state mid-flight with no plan to start from (case 2's station from 15.0 km
 // up, 70 km east, climbing at the gamma limit heading 225 deg: the jet x0.8 flight of
 // scripts/closed_loop at 7800 s): the guidance law's guess cannot start it, and the wind
@@ -608,8 +635,9 @@ TEST(Planner, AContinuationWhoseCalmAirSolveFailsStartsFromTheLimitedMemoryOne) 
 }
 
 // A jet-stream station (`sweep --seed 2`'s station_jet_30: 15.1 km up, 52.2 km N, 13.1 km W,
-// arriving at 328 deg) that neither the guidance law's guess (its wind continuation converges to a
-// 6 h plan whose open-loop replay misses) nor the upwind guesses plan: planned arriving into the
+// arriving at 328 deg) that neither the guidance law's guess (its wind continuation follows a
+// branch whose open-loop replay misses: a 6 h plan the verifier refused, now an IRREPRODUCIBLE
+// step) nor the upwind guesses plan: planned arriving into the
 // wind, then that plan's arrival heading continued to the request's, it plans.
 TEST(Planner, AStationNoGuessPlansIsPlannedArrivingIntoTheWindThenTurned) {
   const PlanResult r = planStation(test::scenarios().get("case2"), 15128.882121457835, 52204.287351032428,

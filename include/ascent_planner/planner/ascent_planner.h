@@ -139,7 +139,10 @@ struct StageReport {
   /// "displaced_" on the plan of the station moved 10 m toward the start, and "from_min_time_" /
   /// "from_displaced_" on the request's failed solve from such a plan (planAscent)
   std::string name;
-  std::string status;  ///< toString(SolverStatus) or the phase's own outcome
+  /// toString(SolverStatus) or the phase's own outcome: "REFINED" / "REFINE_FAILED" (refine),
+  /// "IRREPRODUCIBLE" (a wind_<lambda> step that converged on a branch whose replay from the start
+  /// ends kilometres from the station: the continuation stopped there)
+  std::string status;
   std::string detail;  ///< the backend's words or the reason
   int nodes = 0;
   int steps = 0;  ///< RK4 steps of the phase's grid

@@ -94,6 +94,7 @@ class MultipleShooting final : public NlpProblem {
   int stepsPerInterval() const { return steps_; }
   int totalSteps() const { return steps_ * intervals(); }
   int segments() const { return segments_; }
+  const AirshipDynamics& model() const { return model_; }  ///< the model it integrates
   const Scenario& scenario() const { return scenario_; }
   const PathConstraintSet& constraints() const { return constraints_; }
 

@@ -59,6 +59,17 @@ constexpr double kNearFeasibleViolation = 0.1;
 /// station (the re-check of every plan the product returns).
 constexpr int kReplayFactor = 4;
 constexpr double kReplayMissM = 50.0;
+/// A converged step of a wind continuation whose controls, replayed from the request's initial
+/// state on the step's own grid and in its own wind, end more than this (m) from the station is on
+/// a branch whose plan the verifier does not reproduce: the jet's wind-shear instability amplifies
+/// the step's defects (Ipopt's tolerance, ~1e-5 scaled) into kilometres to hundreds of kilometres.
+/// The continuation stops there (Continuation::irreproducible_miss_m). Measured on 31 jet-stream
+/// stations: on the 12 continuations whose plans verified every step ended within 4 m of the
+/// station, on the 19 whose plans the verifier refused the farthest step 10 km or more away, most
+/// of them hundreds (docs/BENCHMARKS.md "Branches the replay does not reproduce").
+constexpr double kIrreproducibleStepMissM = 1000.0;
+/// The stage status of such a step (its solve converged).
+constexpr const char* kIrreproducibleStatus = "IRREPRODUCIBLE";
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
 constexpr double kKktTolerance = 1e-3;
 /// Steps per control interval of the coarse first solve: a fifth of the requested ones, but at
@@ -76,6 +87,18 @@ WarmStart startFrom(ControlSchedule controls, Trajectory states) {
   w.controls = std::move(controls);
   w.states = std::move(states);
   return w;
+}
+
+/// How far (m: the larger of the horizontal and the vertical distance) the controls `u` end from
+/// `scenario`'s station when integrated from its initial state in `steps` RK4 steps through
+/// `model`; infinite when the integration diverges to a non-finite state.
+double replayMiss(const AirshipDynamics& model, const Scenario& scenario, const ControlSchedule& u, int steps) {
+  const Trajectory t = simulate(model, scenario.boundary.initial, u, steps);
+  const State& xf = t.states.back();
+  if (!xf.allFinite()) return std::numeric_limits<double>::infinity();
+  const BoundaryConditions& bc = scenario.boundary;
+  return std::max(std::hypot(xf(kNorth) - bc.target_north_m, xf(kEast) - bc.target_east_m),
+                  std::abs(xf(kAltitude) - bc.target_altitude_m));
 }
 
 /// A warm start's states put on the branch of the heading nearest `heading` (rad) at its start: a
@@ -113,6 +136,11 @@ struct PlanContext {
   /// A cold start after a replan's warm start failed (planAscent): mid-flight it takes the short
   /// way, with no wind continuation (continuationApplies).
   bool after_warm_start = false;
+  /// The plan only starts another one (fromIntoWindArrival's plan arriving into the wind, whose
+  /// arrival heading the heading continuation then turns): its wind continuation does not stop on a
+  /// branch the replay does not reproduce (kIrreproducibleStepMissM), since the turn may lead off
+  /// that branch (measured, docs/BENCHMARKS.md "Branches the replay does not reproduce").
+  bool only_a_start = false;
   double remaining() const { return options.max_time_s - secondsSince(start); }
   /// Whether a solve that ended with `status` was stopped by the plan's deadline (its time limit
   /// with less than 0.1 s of the plan left) rather than by its stage's own limit.
@@ -512,6 +540,10 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 /// after the first. The grid is the coarse one on the start's t_f; the stages are named `prefix`
 /// and lambda. `jump`, when given, is tried once lambda = 0 is solved: a solve of the request's
 /// problem (lambda = 1) by another way, which ends the continuation when it is a good start.
+/// With `check_replay`, a step that converges with some wind (lambda > 0) on a branch the replay
+/// does not reproduce (its controls, replayed from the start on its grid in its wind, end more
+/// than kIrreproducibleStepMissM from the station) ends the continuation: every later step and the
+/// requested grid would only carry that branch on to a plan the verifier refuses.
 /// Returns the coarse phase solved at lambda = 1, or nothing with `reached` the largest lambda
 /// solved (-1: not even 0).
 constexpr int kContinuationSolves = 16;
@@ -524,6 +556,10 @@ struct Continuation {
   /// A solve ended by the plan's deadline or a cancellation (kConverged: none was).
   SolverStatus stopped = SolverStatus::kConverged;
   std::optional<PhaseResult> last;  ///< the last solve, whatever its outcome (for the report)
+  /// How far (m) the replay of `last`, a converged step on a branch the replay does not reproduce
+  /// (`check_replay`), ended from the station; `reached` is the lambda before it.
+  std::optional<double> irreproducible_miss_m;
+  double irreproducible_lambda = 0.0;  ///< that step's lambda
   /// What the phases' transcriptions reference (the blended models): alive as long as they are.
   std::shared_ptr<const void> keep_alive;
 };
@@ -534,7 +570,8 @@ struct HomotopyPoint {
 };
 Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const WarmStart& first,
                           const std::function<HomotopyPoint(double)>& at, const std::string& prefix, bool retry_first,
-                          double first_step, double min_step, const std::function<PhaseResult()>& jump = {}) {
+                          double first_step, double min_step, const std::function<PhaseResult()>& jump = {},
+                          bool check_replay = false) {
   Continuation out;
   const int steps_per_interval = std::min(spi, coarseStepsPerInterval(c.options, first.controls.endTime(), spi));
   const auto solveAt = [&](double lambda, const WarmStart& start, const PhaseResult* earlier) {
@@ -579,6 +616,21 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
     if (!goodStart(next)) {
       step = 0.5 * (lambda - out.reached);
       continue;
+    }
+    if (check_replay && next.solver.converged()) {
+      const MultipleShooting& m = *next.nlp;
+      const double miss = replayMiss(m.model(), m.scenario(), m.schedule(next.solver.z), m.totalSteps());
+      if (miss > kIrreproducibleStepMissM) {
+        std::ostringstream why;
+        why << "; replayed from the start, its controls end " << std::setprecision(3) << miss / 1000.0
+            << " km from the station: a branch the replay does not reproduce";
+        StageReport& reported = c.result.stages.back();
+        reported.status = kIrreproducibleStatus;
+        reported.detail += why.str();
+        out.irreproducible_miss_m = miss;
+        out.irreproducible_lambda = lambda;
+        return out.last = std::move(next), std::move(out);
+      }
     }
     if (lambda >= 1.0) return out.solved = std::move(next), std::move(out);
     out.reached = lambda;
@@ -642,7 +694,7 @@ Continuation windContinuation(PlanContext& c, NlpSolver& solver, int spi, const 
         return HomotopyPoint{blended(lambda), c.scenario};
       },
       "wind_", !warm, warm ? kReplanFirstStep : kContinuationFirstStep, warm ? kReplanFirstStep : kContinuationMinStep,
-      jump);
+      jump, !warm && !c.only_a_start);
   out.keep_alive = models;
   return out;
 }
@@ -730,15 +782,12 @@ Polished polishOnGrid(PlanContext& c, const PhaseResult& solved, int steps_per_i
   return out;
 }
 
-/// How far (m, horizontally plus vertically) the controls end from the station when integrated
-/// `factor` times finer than the `steps` they were verified on: a plan whose end depends on the
-/// integration step (the jet's wind-shear instability amplifies RK4's error) is no plan.
+/// How far (m, replayMiss) the controls end from the station when integrated kReplayFactor times
+/// finer than the `steps` they were verified on, through the model itself: a plan whose end
+/// depends on the integration step (the jet's wind-shear instability amplifies RK4's error) is no
+/// plan.
 double finerReplayMiss(const PlanContext& c, const ControlSchedule& u, int steps) {
-  const Trajectory fine = simulate(c.model, c.scenario.boundary.initial, u, kReplayFactor * steps);
-  const State& xf = fine.states.back();
-  const BoundaryConditions& bc = c.scenario.boundary;
-  return std::max(std::hypot(xf(kNorth) - bc.target_north_m, xf(kEast) - bc.target_east_m),
-                  std::abs(xf(kAltitude) - bc.target_altitude_m));
+  return replayMiss(c.model, c.scenario, u, kReplayFactor * steps);
 }
 
 /// The refinement phase: polishOnGrid on `factor` times the solve's steps, accepted when its
@@ -939,10 +988,10 @@ struct PlanTrace {
 /// no wind continuation (its calm-air start would be the same as the guidance law's plan had). From
 /// `arriving` when given, a converged plan (verified or not) of the same request but for its arrival
 /// heading (planAscent): Ipopt's heading continuation carries it to the request's; SLSQP, which has
-/// no coarse stage, starts its one solve from it. `after_warm_start`: PlanContext's.
+/// no coarse stage, starts its one solve from it. `after_warm_start`, `only_a_start`: PlanContext's.
 PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, const PlanOptions& opt,
                     const InitialGuess* guess = nullptr, PlanTrace* trace = nullptr,
-                    const PlanResult* arriving = nullptr, bool after_warm_start = false) {
+                    const PlanResult* arriving = nullptr, bool after_warm_start = false, bool only_a_start = false) {
   const auto t0 = Clock::now();
   PlanResult res;
   res.scenario = scenario;
@@ -971,7 +1020,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
   const PlanOptions& o = keep_mesh ? on_mesh : opt;
   try {
     const AirshipDynamics optimizer = model.forOptimization();
-    PlanContext c{model, optimizer, scenario, o, t0, res, after_warm_start};
+    PlanContext c{model, optimizer, scenario, o, t0, res, after_warm_start, only_a_start};
     std::unique_ptr<NlpSolver> solver = makeSolver(o.backend);
     WarmStart start;
     bool guess_arrived = true;
@@ -1049,7 +1098,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       // The coarse solve and the wind continuation on the coarse grid's nodes (coarseNodes).
       PlanOptions coarse_options = o;
       coarse_options.nodes = coarseNodes(o, start.controls.endTime(), spi);
-      PlanContext cc{model, optimizer, scenario, coarse_options, t0, res};
+      PlanContext cc{model, optimizer, scenario, coarse_options, t0, res, false, only_a_start};
       const int spi_coarse = coarseStepsPerInterval(coarse_options, start.controls.endTime(), spi);
       // Else the guess is so long (it did not arrive) that no grid is coarser.
       if (spi_coarse * (coarse_options.nodes - 1) < spi * (o.nodes - 1)) {
@@ -1079,6 +1128,20 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         if (cont.stopped != SolverStatus::kConverged) {
           res.solver_status = cont.stopped;
           return finish(statusOf(cont.stopped), std::string(toString(cont.stopped)) + " in the wind continuation");
+        }
+        if (cont.irreproducible_miss_m) {
+          // A converged plan on a branch the replay does not reproduce: what the requested grid
+          // would return from it is a plan the verifier refuses, so the plan ends here as one.
+          const PhaseResult& p = *cont.last;
+          res.solver_status = p.solver.status;
+          std::ostringstream msg;
+          msg << "the wind continuation converged at " << static_cast<int>(100.0 * cont.irreproducible_lambda)
+              << " % of the wind to a plan whose controls, replayed from the start on its grid, end "
+              << std::setprecision(3) << *cont.irreproducible_miss_m / 1000.0
+              << " km from the station (the jet's wind-shear instability amplifies its defects): a plan on "
+                 "that branch would not verify";
+          recordPlan(c, *p.nlp, p.solver.z, std::numeric_limits<double>::infinity());
+          return finish(PlanStatus::kVerificationFailed, msg.str());
         }
         std::optional<PhaseResult>& continued = cont.solved;
         if (continued) {
@@ -1316,7 +1379,7 @@ PlanResult fromIntoWindArrival(const AirshipDynamics& model, const Scenario& sce
   cold.warm_start.reset();
   cold.max_time_s = opt.max_time_s - r.solve_time_s;
   PlanTrace trace;
-  PlanResult a = planOnce(model, arrival, cold, nullptr, &trace);
+  PlanResult a = planOnce(model, arrival, cold, nullptr, &trace, nullptr, false, true);
   if (failedInTime(a, cold, false) && !trace.calm_air_failed) a = withUpwindGuesses(model, arrival, cold, std::move(a));
   cold.max_time_s -= a.solve_time_s;
   std::optional<PlanResult> h;
