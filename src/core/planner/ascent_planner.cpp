@@ -66,7 +66,8 @@ constexpr double kReplayMissM = 50.0;
 /// The continuation stops there (Continuation::irreproducible_miss_m). Measured on 31 jet-stream
 /// stations: on the 12 continuations whose plans verified every step ended within 4 m of the
 /// station, on the 19 whose plans the verifier refused the farthest step 10 km or more away, most
-/// of them hundreds (docs/BENCHMARKS.md "Branches the replay does not reproduce").
+/// of them tens to hundreds; in the ten seeds' sweeps it also stopped 2 of 148 continuations whose
+/// plans had verified (docs/BENCHMARKS.md "Branches the replay does not reproduce").
 constexpr double kIrreproducibleStepMissM = 1000.0;
 /// The stage status of such a step (its solve converged).
 constexpr const char* kIrreproducibleStatus = "IRREPRODUCIBLE";
