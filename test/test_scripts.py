@@ -264,6 +264,13 @@ class SweepRoutes(unittest.TestCase):
         # The first start's seconds of the refused one: its direct_* stages.
         self.assertAlmostEqual(float(rows["later start, first converged but refused"][7]), 1.6)
 
+    def test_a_log_it_cannot_read_fails_with_a_message(self):
+        r = subprocess.run([PY, os.path.join(ROOT, "scripts", "sweep_routes"), "/nonexistent/sweep.log"],
+                           capture_output=True, text=True)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("cannot read /nonexistent/sweep.log", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
     def test_a_category_with_no_requests_fails_with_a_message(self):
         r = self.routes("--category", "sounding")
         self.assertNotEqual(r.returncode, 0)
