@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "ascent_planner/common/thread_cpu_clock.h"
 #include "ascent_planner/dynamics/numdiff.h"
@@ -74,6 +75,26 @@ std::vector<char> alternateRows(const Scenario& sc, const TranscriptionOptions& 
 
 class TranscriptionDerivatives : public ::testing::TestWithParam<DerivativeCase> {};
 
+/// The Hessian tests' grid for a case: 5 nodes of 4 RK4 steps.
+TranscriptionOptions hessianOptions(const DerivativeCase& dc) {
+  TranscriptionOptions to;
+  to.nodes = 5;
+  to.steps_per_interval = 4;
+  to.steps_per_segment = dc.steps_per_segment;
+  to.path_row_stride = dc.path_row_stride;
+  if (dc.some_rows) to.segment_rows = alternateRows(test::scenarios().get(dc.scenario), to);
+  return to;
+}
+
+/// Multipliers of either sign in [-1, 1], the same sequence in every Hessian test.
+Eigen::VectorXd randomMultipliers(int rows) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Eigen::VectorXd lambda(rows);
+  for (int i = 0; i < rows; ++i) lambda(i) = U(rng);
+  return lambda;
+}
+
 // Every entry of a dense central-difference Jacobian lies inside the declared pattern, and the
 // analytic values match it; the objective gradient too.
 TEST_P(TranscriptionDerivatives, JacobianInsideThePatternAndMatchingFiniteDifferences) {
@@ -115,17 +136,9 @@ TEST_P(TranscriptionDerivatives, JacobianInsideThePatternAndMatchingFiniteDiffer
 // gradient (random multipliers), entry by entry over its lower-triangular pattern.
 TEST_P(TranscriptionDerivatives, HessianMatchesDifferencesOfTheGradient) {
   if (GetParam().rows != PathRows::kEveryStep) GTEST_SKIP() << "the envelope rows have no Hessian";
-  TranscriptionOptions to;
-  to.nodes = 5;
-  to.steps_per_interval = 4;
-  to.steps_per_segment = GetParam().steps_per_segment;
-  to.path_row_stride = GetParam().path_row_stride;
-  if (GetParam().some_rows) to.segment_rows = alternateRows(test::scenarios().get(GetParam().scenario), to);
+  TranscriptionOptions to = hessianOptions(GetParam());
   Fixture f(GetParam().scenario, to, 3000.0, 5);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  Eigen::VectorXd lambda(f.nlp.numConstraints());
-  for (int i = 0; i < lambda.size(); ++i) lambda(i) = U(rng);
+  const Eigen::VectorXd lambda = randomMultipliers(f.nlp.numConstraints());
   const double sigma = 0.7;
   auto lagrangianGradient = [&](const Eigen::VectorXd& zz) -> Eigen::VectorXd {
     NlpData e = f.nlp.createData();
@@ -149,6 +162,41 @@ TEST_P(TranscriptionDerivatives, HessianMatchesDifferencesOfTheGradient) {
     // is only piecewise smooth (the C1 bicubic thrust surface): they agree to a few 1e-3 of the
     // largest entry.
     for (int c = 0; c <= r; ++c) EXPECT_NEAR(H(r, c), sym(r, c), 5e-3 * scale) << "entry " << r << ", " << c;
+}
+
+// The convexified Hessian (TranscriptionOptions::convexify_hessian) on the same pattern is
+// positive semidefinite and exceeds the exact one by a positive semidefinite matrix (each block's
+// negative part removed), at a point where the exact one is indefinite.
+TEST_P(TranscriptionDerivatives, ConvexifiedHessianIsTheExactOneWithoutItsNegativeCurvature) {
+  if (GetParam().rows != PathRows::kEveryStep) GTEST_SKIP() << "the envelope rows have no Hessian";
+  TranscriptionOptions to = hessianOptions(GetParam());
+  Fixture f(GetParam().scenario, to, 3000.0, 5);
+  to.convexify_hessian = true;
+  MultipleShooting convexified(f.model, f.scenario, to);
+  ASSERT_EQ(convexified.hessianPattern().rows, f.nlp.hessianPattern().rows);
+  ASSERT_EQ(convexified.hessianPattern().cols, f.nlp.hessianPattern().cols);
+  const Eigen::VectorXd lambda = randomMultipliers(f.nlp.numConstraints());
+  const auto symmetric = [&](MultipleShooting& nlp) {
+    Eigen::VectorXd values;
+    nlp.hessian(f.z, 0.7, lambda, values);
+    const SparsityPattern& hp = nlp.hessianPattern();
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nlp.numVariables(), nlp.numVariables());
+    for (int k = 0; k < hp.nnz(); ++k) {
+      H(hp.rows[k], hp.cols[k]) += values(k);
+      if (hp.rows[k] != hp.cols[k]) H(hp.cols[k], hp.rows[k]) += values(k);
+    }
+    return H;
+  };
+  const Eigen::MatrixXd H = symmetric(f.nlp), C = symmetric(convexified);
+  const auto smallest = [](const Eigen::MatrixXd& M) {
+    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  };
+  const double scale = H.cwiseAbs().maxCoeff();
+  // Indefinite, so some block is (a sum of semidefinite blocks is semidefinite) and C differs.
+  ASSERT_LT(smallest(H), -1e-6 * scale) << "the exact Hessian is positive semidefinite here: pick another point";
+  EXPECT_GE(smallest(C), -1e-9 * scale);
+  EXPECT_GE(smallest(C - H), -1e-9 * scale);
+  EXPECT_GT((C - H).cwiseAbs().maxCoeff(), 1e-6 * scale);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionDerivatives,

@@ -493,23 +493,28 @@ TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
   EXPECT_TRUE(calm && full) << "planned without the continuation: the guess has improved, pick a harder station";
 }
 
-// A jet-stream station (`sweep --seed 2`'s station_jet_14: 22.1 km up, 6.4 km N, 8.8 km E,
-// arriving at 142 deg, eta 100) whose coarse solve from the guess, with a shooting segment per
-// control interval, is no good start. Once the wind continuation has solved calm air, the same
-// coarse solve with a shooting node at every RK4 step converges from the same guess, and the
-// requested grid (a segment per interval again) plans from it, with no step of the wind.
+// A jet-stream station (`sweep --seed 10`'s station_jet_28: 19.6 km up, 39.8 km S, 55.4 km W,
+// arriving at 294 deg, eta 10) whose coarse solve from the guess, with a shooting segment per
+// control interval, is no good start, with the exact Hessian and with the convexified one. Once
+// the wind continuation has solved calm air, the same coarse solve with a shooting node at every
+// RK4 step converges from the same guess, and the requested grid (a segment per interval again)
+// plans from it, with no step of the wind.
 TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithANodeAtEveryStep) {
-  const PlanResult r = planStation(test::scenarios().get("case4"), 22075.772794902325, 6436.0615142679162,
-                                   8837.0998090061767, 2.4751558685600754, 5.8216649177742754);
+  Scenario sc = test::scenarios().get("case2");
+  sc.eta = 10.0;
+  const PlanResult r = planStation(sc, 19621.314020032118, -39797.648141390913, -55443.395947248937,
+                                   deg2rad(294.183613452092), deg2rad(292.48734697939608));
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
   const std::vector<std::string> names = stageNames(r);
-  ASSERT_GE(names.size(), 4u) << stagesSummary(r.stages);
+  ASSERT_GE(names.size(), 5u) << stagesSummary(r.stages);
   EXPECT_EQ(names[0], "coarse");
   EXPECT_NE(r.stages[0].status, "CONVERGED") << "the guess started it: pick a harder station";
-  EXPECT_EQ(names[1], "wind_0");
-  EXPECT_EQ(r.stages[1].status, "CONVERGED") << stagesSummary(r.stages);
+  EXPECT_EQ(names[1], "coarse_convexified");
+  EXPECT_NE(r.stages[1].status, "CONVERGED") << "the convexified Hessian started it: pick a harder station";
+  EXPECT_EQ(names[2], "wind_0");
+  EXPECT_EQ(r.stages[2].status, "CONVERGED") << stagesSummary(r.stages);
   const StageReport* every_step = findStage(r, "coarse_every_step");
   ASSERT_NE(every_step, nullptr) << stagesSummary(r.stages);
   EXPECT_EQ(every_step->status, "CONVERGED") << stagesSummary(r.stages);
@@ -704,20 +709,20 @@ TEST(Planner, AnEnergyWeightedRequestNoStartPlansIsPlannedFromItsMinimumTimeTwin
   EXPECT_NEAR(r.cost, sc.xi * r.final_time_s + sc.eta * r.energy, 1e-6 * r.cost);
 }
 
-// A jet-stream station (`sweep --seed 4`'s station_jet_18: 16.9 km up, 2.2 km S, 51.3 km E,
-// arriving at 64 deg, eta 10) that no start of its own plans, nor its minimum-time twin (eta 0):
+// A jet-stream station (`sweep --seed 10`'s station_jet_24: 15.0 km up, 24.5 km S, 58.4 km E,
+// arriving at 86 deg, eta 100) that no start of its own plans, nor its minimum-time twin (eta 0):
 // the station moved 10 m toward the launch point plans, and from that plan the request itself
 // plans, verified on its own station.
 TEST(Planner, AStationNoStartPlansIsPlannedFromTheStationTenMetresAway) {
   Scenario sc = test::scenarios().get("case2");
-  sc.eta = 10.0;
-  const PlanResult r = planStation(sc, 16889.213330423325, -2224.8067944666327, 51289.033266656654, 1.1146872246008019,
-                                   0.96150486549516923);
+  sc.eta = 100.0;
+  const PlanResult r = planStation(sc, 15023.328684677872, -24546.943043754538, 58426.694370067111,
+                                   deg2rad(85.799777756458425), deg2rad(264.02273195076793));
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
   EXPECT_EQ(r.message.rfind("from a plan of the station moved 10 m toward the start", 0), 0u) << r.message;
-  expectPlannedFromRelatedRequest(r, "displaced_", 16889.213330423325, -2224.8067944666327, 51289.033266656654);
+  expectPlannedFromRelatedRequest(r, "displaced_", 15023.328684677872, -24546.943043754538, 58426.694370067111);
   // The twin came first and did not plan: its stages are among the failed attempts before.
   EXPECT_TRUE(std::any_of(r.stages.begin(), r.stages.end(), [](const StageReport& st) {
     return startsWith(st.name, "direct_min_time_");
@@ -761,6 +766,27 @@ TEST(Planner, ACalmAirStationWhoseCoarseSolvesDivergePlansWithAMonotoneBarrier) 
   EXPECT_EQ(names[2], "coarse_monotone") << stagesSummary(r.stages);
   EXPECT_EQ(r.stages[2].status, "CONVERGED") << stagesSummary(r.stages);
   EXPECT_EQ(names[3], "solve") << stagesSummary(r.stages);
+}
+
+// A jet-stream station (`sweep --seed 4`'s station_jet_26: 22.2 km up, 0.5 km N, 13.8 km E,
+// arriving at 49 deg) whose coarse solve from the guess ends in a numerical failure with the exact
+// Hessian: tried once more with the convexified Hessian (`coarse_convexified`), it converges, and
+// the requested grid plans from it with no wind continuation from calm air.
+TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithTheConvexifiedHessian) {
+  const PlanResult r = planStation(test::scenarios().get("case2"), 22173.534841341716, 468.11799518461339,
+                                   13778.333881162325, deg2rad(48.508432595545827), deg2rad(169.90850273097885));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  const std::vector<std::string> names = stageNames(r);
+  ASSERT_GE(names.size(), 3u) << stagesSummary(r.stages);
+  EXPECT_EQ(names[0], "coarse");
+  EXPECT_NE(r.stages[0].status, "CONVERGED") << "the first coarse solve planned: pick a harder station";
+  EXPECT_EQ(names[1], "coarse_convexified") << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages[1].status, "CONVERGED") << stagesSummary(r.stages);
+  EXPECT_TRUE(startsWith(names[2], "solve")) << stagesSummary(r.stages);
+  EXPECT_TRUE(std::none_of(names.begin(), names.end(), [](const std::string& n) { return startsWith(n, "wind_"); }))
+      << stagesSummary(r.stages);
 }
 
 // Infeasible requests fail fast with a reason, never with success.

@@ -49,6 +49,14 @@ struct TranscriptionOptions {
   /// Keep each path constraint PathConstraint::margin inside its bounds (the optimization's
   /// grids); false: the bounds themselves (the grid a plan is returned on).
   bool margins = true;
+  /// kEveryStep only: MultipleShooting::hessian returns a convexified Hessian, each segment's
+  /// block and each node's block of the Lagrangian's projected onto the positive semidefinite cone
+  /// (its negative eigenvalues set to 0). Their sum exceeds the exact Hessian by a positive
+  /// semidefinite matrix. Far from a solution, where the exact one's negative curvature can end
+  /// Ipopt's solve in a numerical failure, its steps mostly converge (the planner's
+  /// StageLimits::convexified_retry); near one they take more iterations. The problem and its
+  /// solutions are the same: only the steps change.
+  bool convexify_hessian = false;
 };
 
 /// For TranscriptionOptions::segment_rows: whether trajectory `tr` (on the clock of a grid of
@@ -84,7 +92,8 @@ class MultipleShooting final : public NlpProblem {
   const SparsityPattern& jacobianPattern() const override { return jac_; }
   void evaluate(const Eigen::VectorXd& z, bool derivatives, NlpData& data) override;
   /// Every-step rows only: the Hessian of the Lagrangian, segment by segment (13 x 13 blocks over
-  /// each segment's local variables, overlapping at shared controls and t_f).
+  /// each segment's local variables, overlapping at shared controls and t_f), exact or convexified
+  /// (TranscriptionOptions::convexify_hessian).
   bool hasHessian() const override { return opt_.path_rows == PathRows::kEveryStep; }
   const SparsityPattern& hessianPattern() const override { return hess_; }
   void hessian(const Eigen::VectorXd& z, double sigma, const Eigen::VectorXd& lambda, Eigen::VectorXd& values) override;

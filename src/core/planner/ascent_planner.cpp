@@ -269,6 +269,15 @@ struct StageLimits {
   /// `<name>_monotone`). Each with limits of its own; a retry's result is the stage's when it is a
   /// good start (or was stopped).
   bool limited_memory_retry = false;
+  /// Instead of those retries (with it, limited_memory_retry is not read): such a solve is tried
+  /// once more from the same start with the convexified Hessian
+  /// (TranscriptionOptions::convexify_hessian, stage `<name>_convexified`), its result the stage's
+  /// when it is a good start (or was stopped). Far from feasible the exact Hessian's negative
+  /// curvature mostly ends a cold coarse solve in a numerical failure within a few dozen
+  /// iterations; its convexified twin mostly converges, a start the requested grid (with the exact
+  /// Hessian) refines in a few dozen iterations, where a wind continuation from calm air would take
+  /// hundreds (measured: docs/BENCHMARKS.md "A convexified Hessian for the coarse solve").
+  bool convexified_retry = false;
   /// The start is the solution of a neighbouring problem (a continuation step from the last
   /// lambda's): SolverOptions::warm_from_neighbour.
   bool neighbouring_start = false;
@@ -374,8 +383,8 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
   const auto stopped = [&](const PhaseResult& p) {
     return p.solver.status == SolverStatus::kCancelled || c.stoppedByDeadline(p.solver.status);
   };
-  if (limits.limited_memory_retry && so.exact_hessian && c.options.backend == SolverBackend::kIpopt &&
-      !goodStart(out) && !stopped(out)) {
+  if ((limits.limited_memory_retry || limits.convexified_retry) && so.exact_hessian &&
+      c.options.backend == SolverBackend::kIpopt && !goodStart(out) && !stopped(out)) {
     // The same solve from the same start, with other options; its stage `name` + `suffix`.
     const auto retry = [&](bool exact_hessian, bool monotone_barrier, const char* suffix) {
       PhaseResult again;
@@ -388,6 +397,11 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
       report(c, so.stage, *again.nlp, again.solver);
       return again;
     };
+    if (limits.convexified_retry) {
+      to.convexify_hessian = true;
+      PhaseResult convexified = retry(true, false, "_convexified");
+      return goodStart(convexified) || stopped(convexified) ? std::move(convexified) : std::move(out);
+    }
     PhaseResult limited_memory = retry(false, false, "_limited_memory");
     if (goodStart(limited_memory) || stopped(limited_memory)) return limited_memory;
     if (!so.warm_start) {
@@ -1107,11 +1121,14 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         // guess that is no good start is tried once more with the limited-memory Hessian
         // (StageLimits::limited_memory_retry; measured: `sweep --seed 2`'s station_calm_17, a
         // restoration failure with the exact Hessian, converges; the requested grid then has the
-        // exact one again). Where a continuation follows, its own calm-air start is retried so.
+        // exact one again). Where a continuation follows, its own calm-air start is retried so, and
+        // this solve first once more with the convexified Hessian (StageLimits::convexified_retry),
+        // which mostly saves the continuation.
         StageLimits limits{kMaxStageIterations, kCoarseRestoration,
                            fromGround(c) ? o.stage_time_limits.coarse_s : o.stage_time_limits.mid_flight_coarse_s,
                            false, true};
         limits.limited_memory_retry = fromGround(c) && !continuationApplies(c);
+        limits.convexified_retry = fromGround(c) && continuationApplies(c);
         coarse = solvePhase(cc, *solver, "coarse", spi_coarse, start, nullptr, limits);
         if (stoppedPlan(*coarse)) return stop(*coarse);
       }

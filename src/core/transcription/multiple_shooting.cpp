@@ -1,5 +1,6 @@
 #include "ascent_planner/transcription/multiple_shooting.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -33,6 +34,14 @@ void forEachSegment(int segments, F&& f) {
     }
   }
   if (!error.empty()) throw std::runtime_error(error);
+}
+
+/// The projection of symmetric `B` onto the positive semidefinite cone, the nearest such matrix in
+/// the Frobenius norm: B's eigenvalues below 0 set to 0 (TranscriptionOptions::convexify_hessian).
+template <int D>
+Eigen::Matrix<double, D, D> positiveSemidefinite(const Eigen::Matrix<double, D, D>& B) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> es(B);
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).asDiagonal() * es.eigenvectors().transpose();
 }
 
 constexpr double kTimeScale = 1.0e4;  ///< s: t_f enters z as t_f / 10^4 s
@@ -532,6 +541,12 @@ void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eig
       }
     }
   }
+  if (opt_.convexify_hessian) {
+    // The first segment's state block is no variable (x_0 is given): not part of its projection.
+    blocks[0].topRows<kStateDim>().setZero();
+    blocks[0].leftCols<kStateDim>().setZero();
+    forEachSegment(segments_, [&](int s) { blocks[s] = positiveSemidefinite(blocks[s]); });
+  }
   values.resize(hess_.nnz());
   int nz = 0;
   for (int s = 0; s < segments_; ++s) {
@@ -577,6 +592,7 @@ void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eig
         H.col(q) = (gradient(wp) - gradient(wm)) / (2 * kHessianStep);
       }
       H = (0.5 * (H + H.transpose())).eval();
+      if (opt_.convexify_hessian) H = positiveSemidefinite(H);
       for (int a = 0; a < 12; ++a)
         for (int b = 0; b <= a; ++b) values(nz++) = H(a, b);
     }
