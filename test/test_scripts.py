@@ -277,6 +277,68 @@ class SweepRoutes(unittest.TestCase):
         self.assertIn("no sounding requests", r.stderr)
 
 
+class SweepAltitudes(unittest.TestCase):
+    """scripts/sweep_altitudes: a sweep CSV's requests of one category in bands of the station's altitude."""
+
+    HEADER = ("name,category,wind,eta,target_altitude_m,target_north_m,target_east_m,target_heading_deg,"
+              "initial_heading_deg,success,verified,status,final_time_h,solve_time_s,iterations")
+    ROWS = [
+        # name, category, altitude (m), verified, seconds, iterations
+        ("station_jet_0", "station_jet", 15200.0, 1, 12.0, 700),
+        ("station_jet_2", "station_jet", 15900.0, 0, 30.0, 2000),
+        ("station_jet_4", "station_jet", 20100.0, 1, 2.0, 100),
+        ("station_jet_6", "station_jet", 20900.0, 1, 2.5, 90),
+        ("station_jet_8", "station_jet", 20500.0, 1, 4.0, 140),
+        ("station_calm_1", "station_calm", 15500.0, 1, 1.0, 50),
+    ]
+
+    def run_script(self, *args, text=None):
+        if text is None:
+            text = "\n".join([self.HEADER] + [
+                "%s,%s,jet_stream,0,%r,0,0,90,90,%d,%d,SUCCESS,5,%r,%d" % (n, c, h, v, v, t, i)
+                for n, c, h, v, t, i in self.ROWS]) + "\n"
+        with tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False) as f:
+            f.write(text)
+        try:
+            return subprocess.run([PY, os.path.join(ROOT, "scripts", "sweep_altitudes"), *args, f.name],
+                                  capture_output=True, text=True)
+        finally:
+            os.unlink(f.name)
+
+    @staticmethod
+    def table(stdout):
+        return {l.split("|")[1].strip(): [c.strip() for c in l.split("|")[2:-1]]
+                for l in stdout.splitlines() if l.startswith("| ") and not l.startswith("| station")}
+
+    def test_each_band_counts_its_stations(self):
+        r = self.run_script()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        rows = self.table(r.stdout)
+        self.assertEqual(sorted(rows), ["15-16", "20-21", "all"])  # no band without a station
+        # requests, planned and verified, of them <= 3 s, median (s), p90 (s), median iterations
+        self.assertEqual(rows["15-16"], ["2", "1", "0", "21.00", "30.00", "1350"])
+        self.assertEqual(rows["20-21"], ["3", "3", "2", "2.50", "4.00", "100"])
+        self.assertEqual(rows["all"][:3], ["5", "4", "2"])  # the calm-air station is another category
+
+    def test_other_categories_and_bands(self):
+        r = self.run_script("--category", "station_calm", "--band-km", "2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(self.table(r.stdout)["14-16"], ["1", "1", "1", "1.00", "1.00", "50"])
+
+    def test_bad_input_fails_with_a_message(self):
+        for args, text, message in [
+                ((), None, "cannot read /nonexistent/sweep.csv"),
+                (("--category", "sounding"), None, "no sounding requests"),
+                (("--band-km", "0"), None, "--band-km must be positive"),
+                ((), "name,category\nx,station_jet\n", "has no column target_altitude_m"),
+        ]:
+            extra = ("/nonexistent/sweep.csv",) if message.startswith("cannot read") else ()
+            r = self.run_script(*args, *extra, text=text)
+            self.assertNotEqual(r.returncode, 0, message)
+            self.assertIn(message, r.stderr)
+            self.assertNotIn("Traceback", r.stderr)
+
+
 class MidflightRequests(unittest.TestCase):
     HEADER = ("time_s,speed_mps,gamma_rad,heading_rad,north_m,east_m,altitude_m,throttle,thrust_n,alpha_rad,"
               "bank_rad,wind_north_mps,wind_east_mps")

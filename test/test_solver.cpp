@@ -789,6 +789,45 @@ TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithTheConvexifiedHessi
       << stagesSummary(r.stages);
 }
 
+// A jet-stream station (`sweep --seed 4`'s station_jet_34: 18.6 km up, 1.9 km S, 11.4 km W,
+// arriving at 343 deg, eta 100) whose last requested-grid solve, from the heading continuation's
+// converged end, stalls near feasible at the same t_f (it ran to 400 iterations before the cap):
+// it stops on kMaxRequestedGridIterations (or, on a slow machine, its seconds first), and its point
+// is polished and verified. Every requested-grid solve of the plan, its screened attempts
+// included, stays within the cap.
+TEST(Planner, ARequestedGridSolveThatStallsNearFeasibleStopsOnItsIterationLimitAndPlans) {
+  const PlanResult r = planStation(test::scenarios().get("case4"), 18612.965540135432, -1871.5039680846821,
+                                   -11374.372275056376, deg2rad(342.70935144956815), deg2rad(5.9341026246756456));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  // Requested-grid solves, by prefix (each start's own): the iterations of consecutive
+  // `<prefix>solve_screened` / `<prefix>solve` stages.
+  std::string group;
+  int iterations = 0;
+  const StageReport* last_solve = nullptr;
+  for (const StageReport& st : r.stages) {
+    const std::size_t at = st.name.rfind("solve");
+    const bool solve = at != std::string::npos && (st.name.compare(at, std::string::npos, "solve") == 0 ||
+                                                   st.name.compare(at, std::string::npos, "solve_screened") == 0);
+    if (!solve) {
+      group.clear();
+      iterations = 0;
+      continue;
+    }
+    const std::string prefix = st.name.substr(0, at);
+    if (prefix != group) iterations = 0;
+    group = prefix;
+    iterations += st.iterations;
+    EXPECT_LE(iterations, kMaxRequestedGridIterations) << st.name << ": " << stagesSummary(r.stages);
+    if (prefix.empty()) last_solve = &st;
+  }
+  ASSERT_NE(last_solve, nullptr) << stagesSummary(r.stages);
+  EXPECT_TRUE(last_solve->status == "ITERATION_LIMIT" || last_solve->status == "TIME_LIMIT")
+      << "the plan's requested grid converged: pick a station whose solve stalls; " << stagesSummary(r.stages);
+  EXPECT_EQ(r.stages.back().name, "refine") << stagesSummary(r.stages);
+}
+
 // Infeasible requests fail fast with a reason, never with success.
 TEST(Planner, AnEasternBoundOfFiveKilometresInTheJetStreamFailsFast) {
   Scenario sc = test::scenarios().get("case2");

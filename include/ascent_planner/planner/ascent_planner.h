@@ -36,6 +36,14 @@ struct WarmStart {
   WindModelPtr wind;
 };
 
+/// Iterations of Ipopt's solve of the requested grid from a solved point (a coarse solve's, a
+/// continuation's last step's) at most, its re-screenings included, on grids of up to 1000 RK4
+/// steps and 201 nodes (a finer grid's grow as its stages' time limits do, up to the 400 of any
+/// other stage); a replan's solves have 150 as well. One that converges does so in a few dozen;
+/// one that runs past this is stuck near feasible at the same t_f, and its point is polished and
+/// verified as it is (docs/BENCHMARKS.md "The requested grid's iterations").
+inline constexpr int kMaxRequestedGridIterations = 150;
+
 /// Time of each stage of a plan at most, s, on grids of up to 1000 RK4 steps and 201 nodes (a finer
 /// grid's limits grow with its steps and nodes), measured on the 2-core reference machine of
 /// docs/BENCHMARKS.md.
@@ -64,8 +72,9 @@ struct StageTimeLimits {
   /// only max_time_s): in five sweeps every one that led to a plan took at most 6 s (400
   /// iterations), a 201-node one 2.6 s; the ones that ran longer diverged (inertia corrections
   /// far from feasible, 0.1-0.6 s an iteration) and failed after 20 s and more
-  /// (docs/BENCHMARKS.md "The requested grid's limit"). Stopped here: NOT_CONVERGED, "the
-  /// requested grid's solve limit", and the plan goes on to its next start.
+  /// (docs/BENCHMARKS.md "The requested grid's limit"). Stopped here near feasible, its point is
+  /// polished and verified as an iteration limit's is; else NOT_CONVERGED, "the requested grid's
+  /// solve limit", and the plan goes on to its next start.
   double solve_s = 10.0;
   /// Every stage of a warm-started plan (a replan from the previous plan): one that converges does
   /// so in a few seconds; one that does not (a wind that changed, Ipopt's restoration phase on

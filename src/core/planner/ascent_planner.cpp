@@ -458,12 +458,15 @@ PhaseResult solveRequestedGrid(PlanContext& c, NlpSolver& solver, int spi, const
   // The stage's seconds stop Ipopt crawling far from feasible (StageTimeLimits::solve_s). SLSQP has
   // no coarse stage: this one is its whole plan (28-63 s, docs/BENCHMARKS.md "SLSQP, the paper's
   // SQP family"), bounded by the plan's own deadline alone.
-  const StageLimits all{kMaxStageIterations, -1,
-                        c.options.backend == SolverBackend::kIpopt ? c.options.stage_time_limits.solve_s
-                                                                   : std::numeric_limits<double>::infinity()};
-  const bool near = (coarse != nullptr || c.options.warm_start.has_value()) && !start.states.empty() &&
-                    c.options.backend == SolverBackend::kIpopt;
+  const bool ipopt = c.options.backend == SolverBackend::kIpopt;
+  StageLimits all{kMaxStageIterations, -1,
+                  ipopt ? c.options.stage_time_limits.solve_s : std::numeric_limits<double>::infinity()};
+  const bool near = (coarse != nullptr || c.options.warm_start.has_value()) && !start.states.empty() && ipopt;
   if (!near) return solvePhase(c, solver, "solve", spi, start, coarse, all);
+  // From a solved point: kMaxRequestedGridIterations, more on a finer grid (limitScale), never
+  // more than any other stage.
+  all.iterations =
+      std::min(kMaxStageIterations, static_cast<int>(std::lround(kMaxRequestedGridIterations * c.limitScale())));
   const PathConstraintSet set(c.scenario, c.optimizer);
   const int segments = c.options.nodes - 1;  // transcriptionOptions: a shooting segment per control interval
   StageLimits screened = all;
