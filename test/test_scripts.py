@@ -331,6 +331,8 @@ class SweepAltitudes(unittest.TestCase):
                 (("--category", "sounding"), None, "no sounding requests"),
                 (("--band-km", "0"), None, "--band-km must be positive"),
                 ((), "name,category\nx,station_jet\n", "has no column target_altitude_m"),
+                ((), self.HEADER + "\nx,station_jet,jet_stream,0,high,0,0,90,90,1,1,SUCCESS,5,1.0,10\n",
+                 "line 2: not a number"),
         ]:
             extra = ("/nonexistent/sweep.csv",) if message.startswith("cannot read") else ()
             r = self.run_script(*args, *extra, text=text)
