@@ -164,14 +164,14 @@ TEST_P(TranscriptionDerivatives, HessianMatchesDifferencesOfTheGradient) {
     for (int c = 0; c <= r; ++c) EXPECT_NEAR(H(r, c), sym(r, c), 5e-3 * scale) << "entry " << r << ", " << c;
 }
 
-// The convexified Hessian (TranscriptionOptions::convexify_hessian) on the same pattern is
+// The convexified Hessian (TranscriptionOptions::convexify_above_defect below 0) on the same pattern is
 // positive semidefinite and exceeds the exact one by a positive semidefinite matrix (each block's
 // negative part removed), at a point where the exact one is indefinite.
 TEST_P(TranscriptionDerivatives, ConvexifiedHessianIsTheExactOneWithoutItsNegativeCurvature) {
   if (GetParam().rows != PathRows::kEveryStep) GTEST_SKIP() << "the envelope rows have no Hessian";
   TranscriptionOptions to = hessianOptions(GetParam());
   Fixture f(GetParam().scenario, to, 3000.0, 5);
-  to.convexify_hessian = true;
+  to.convexify_above_defect = -1.0;
   MultipleShooting convexified(f.model, f.scenario, to);
   ASSERT_EQ(convexified.hessianPattern().rows, f.nlp.hessianPattern().rows);
   ASSERT_EQ(convexified.hessianPattern().cols, f.nlp.hessianPattern().cols);
@@ -197,6 +197,35 @@ TEST_P(TranscriptionDerivatives, ConvexifiedHessianIsTheExactOneWithoutItsNegati
   EXPECT_GE(smallest(C), -1e-9 * scale);
   EXPECT_GE(smallest(C - H), -1e-9 * scale);
   EXPECT_GT((C - H).cwiseAbs().maxCoeff(), 1e-6 * scale);
+}
+
+// With TranscriptionOptions::convexify_above_defect the Hessian is the convexified one at a point
+// whose largest scaled defect exceeds the threshold and the exact one at a point whose defects do
+// not, value for value on the same pattern.
+TEST_P(TranscriptionDerivatives, HessianIsConvexifiedFarFromFeasibleAndExactNearIt) {
+  if (GetParam().rows != PathRows::kEveryStep) GTEST_SKIP() << "the envelope rows have no Hessian";
+  TranscriptionOptions to = hessianOptions(GetParam());
+  Fixture f(GetParam().scenario, to, 3000.0, 5);
+  NlpData d = f.nlp.createData(false);
+  f.nlp.evaluate(f.z, false, d);
+  const double worst = d.constraints.head(kStateDim * f.nlp.segments()).cwiseAbs().maxCoeff();
+  ASSERT_GT(worst, 1e-6) << "the point is feasible: pick another";
+  const Eigen::VectorXd lambda = randomMultipliers(f.nlp.numConstraints());
+  const auto values = [&](const TranscriptionOptions& o) {
+    MultipleShooting nlp(f.model, f.scenario, o);
+    Eigen::VectorXd v;
+    nlp.hessian(f.z, 0.7, lambda, v);
+    return v;
+  };
+  TranscriptionOptions convexified = to, far = to, near = to;
+  convexified.convexify_above_defect = -1.0;
+  far.convexify_above_defect = 0.5 * worst;
+  near.convexify_above_defect = 2.0 * worst;
+  const Eigen::VectorXd exact = values(to), convex = values(convexified);
+  ASSERT_GT((convex - exact).cwiseAbs().maxCoeff(), 1e-6 * exact.cwiseAbs().maxCoeff())
+      << "the exact Hessian is convex here: pick another point";
+  EXPECT_EQ(values(far), convex) << "largest defect " << worst << " above the threshold: convexified";
+  EXPECT_EQ(values(near), exact) << "largest defect " << worst << " below the threshold: exact";
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, TranscriptionDerivatives,

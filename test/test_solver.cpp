@@ -493,17 +493,17 @@ TEST(Planner, AJetStreamStationTheGuessCannotStartPlansByWindContinuation) {
   EXPECT_TRUE(calm && full) << "planned without the continuation: the guess has improved, pick a harder station";
 }
 
-// A jet-stream station (`sweep --seed 10`'s station_jet_28: 19.6 km up, 39.8 km S, 55.4 km W,
-// arriving at 294 deg, eta 10) whose coarse solve from the guess, with a shooting segment per
-// control interval, is no good start, with the exact Hessian and with the convexified one. Once
-// the wind continuation has solved calm air, the same coarse solve with a shooting node at every
-// RK4 step converges from the same guess, and the requested grid (a segment per interval again)
-// plans from it, with no step of the wind.
+// A jet-stream station (`sweep --seed 6`'s station_jet_2: 21.0 km up, 13.2 km S, 31.2 km W,
+// arriving at 56 deg, eta 1) whose coarse solve from the guess, with a shooting segment per
+// control interval, is no good start, with the exact Hessian and with it convexified far from
+// feasible. Once the wind continuation has solved calm air, the same coarse solve with a shooting
+// node at every RK4 step converges from the same guess, and the requested grid (a segment per
+// interval again) plans from it, with no step of the wind.
 TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithANodeAtEveryStep) {
   Scenario sc = test::scenarios().get("case2");
-  sc.eta = 10.0;
-  const PlanResult r = planStation(sc, 19621.314020032118, -39797.648141390913, -55443.395947248937,
-                                   deg2rad(294.183613452092), deg2rad(292.48734697939608));
+  sc.eta = 1.0;
+  const PlanResult r = planStation(sc, 21040.103736218327, -13202.930612418371, -31222.344659696249,
+                                   deg2rad(56.021435523496272), deg2rad(260.75834202401523));
   ASSERT_TRUE(r.success) << r.message;
   expectPapersTolerances(r.verification);
   expectFinerReplayOnTarget(r);
@@ -770,8 +770,8 @@ TEST(Planner, ACalmAirStationWhoseCoarseSolvesDivergePlansWithAMonotoneBarrier) 
 
 // A jet-stream station (`sweep --seed 4`'s station_jet_26: 22.2 km up, 0.5 km N, 13.8 km E,
 // arriving at 49 deg) whose coarse solve from the guess ends in a numerical failure with the exact
-// Hessian: tried once more with the convexified Hessian (`coarse_convexified`), it converges, and
-// the requested grid plans from it with no wind continuation from calm air.
+// Hessian: tried once more with it convexified far from feasible (`coarse_convexified`), it
+// converges, and the requested grid plans from it with no wind continuation from calm air.
 TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithTheConvexifiedHessian) {
   const PlanResult r = planStation(test::scenarios().get("case2"), 22173.534841341716, 468.11799518461339,
                                    13778.333881162325, deg2rad(48.508432595545827), deg2rad(169.90850273097885));

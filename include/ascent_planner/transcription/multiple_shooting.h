@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "ascent_planner/dynamics/airship_dynamics.h"
@@ -49,14 +50,17 @@ struct TranscriptionOptions {
   /// Keep each path constraint PathConstraint::margin inside its bounds (the optimization's
   /// grids); false: the bounds themselves (the grid a plan is returned on).
   bool margins = true;
-  /// kEveryStep only: MultipleShooting::hessian returns a convexified Hessian, each segment's
-  /// block and each node's block of the Lagrangian's projected onto the positive semidefinite cone
-  /// (its negative eigenvalues set to 0). Their sum exceeds the exact Hessian by a positive
-  /// semidefinite matrix. Far from a solution, where the exact one's negative curvature can end
-  /// Ipopt's solve in a numerical failure, its steps mostly converge (the planner's
-  /// StageLimits::convexified_retry); near one they take more iterations. The problem and its
-  /// solutions are the same: only the steps change.
-  bool convexify_hessian = false;
+  /// kEveryStep only: MultipleShooting::hessian returns a convexified Hessian at a point whose
+  /// largest defect, in the scaled units of the defect rows (s_x: 10 m/s, 0.1 rad, 1 rad, 10 km),
+  /// exceeds this, and the exact one elsewhere (infinity, the default: exact everywhere; below 0:
+  /// convexified everywhere). Convexified: each segment's block and each node's block of the
+  /// Lagrangian's Hessian projected onto the positive semidefinite cone (its negative eigenvalues
+  /// set to 0); their sum exceeds the exact Hessian by a positive semidefinite matrix. Far from
+  /// feasible, where the exact one's negative curvature can end Ipopt's solve in a numerical
+  /// failure, its steps mostly converge (the planner's StageLimits::convexified_retry); near a solution
+  /// Newton's method needs the exact one to converge fast. The problem and its solutions are the
+  /// same: only the steps change.
+  double convexify_above_defect = std::numeric_limits<double>::infinity();
 };
 
 /// For TranscriptionOptions::segment_rows: whether trajectory `tr` (on the clock of a grid of
@@ -93,7 +97,7 @@ class MultipleShooting final : public NlpProblem {
   void evaluate(const Eigen::VectorXd& z, bool derivatives, NlpData& data) override;
   /// Every-step rows only: the Hessian of the Lagrangian, segment by segment (13 x 13 blocks over
   /// each segment's local variables, overlapping at shared controls and t_f), exact or convexified
-  /// (TranscriptionOptions::convexify_hessian).
+  /// (TranscriptionOptions::convexify_above_defect).
   bool hasHessian() const override { return opt_.path_rows == PathRows::kEveryStep; }
   const SparsityPattern& hessianPattern() const override { return hess_; }
   void hessian(const Eigen::VectorXd& z, double sigma, const Eigen::VectorXd& lambda, Eigen::VectorXd& values) override;

@@ -55,6 +55,10 @@ constexpr double kInfeasibleViolation = 1.0;
 /// Scaled violation (0.1: a kilometre, 1 m/s, 0.01 rad) below which an unconverged coarse point
 /// is a better start for the requested grid than the guess.
 constexpr double kNearFeasibleViolation = 0.1;
+/// Scaled defect (TranscriptionOptions::convexify_above_defect: 0.1 m/s, 1 mrad of gamma, 10 mrad
+/// of heading, 100 m) above which the retry of a cold coarse solve in a wind has its Hessian
+/// convexified (StageLimits::convexified_retry).
+constexpr double kConvexifyAboveDefect = 1e-2;
 /// A returned plan's controls integrated kReplayFactor times finer end within kReplayMissM of the
 /// station (the re-check of every plan the product returns).
 constexpr int kReplayFactor = 4;
@@ -270,13 +274,13 @@ struct StageLimits {
   /// good start (or was stopped).
   bool limited_memory_retry = false;
   /// Instead of those retries (with it, limited_memory_retry is not read): such a solve is tried
-  /// once more from the same start with the convexified Hessian
-  /// (TranscriptionOptions::convexify_hessian, stage `<name>_convexified`), its result the stage's
-  /// when it is a good start (or was stopped). Far from feasible the exact Hessian's negative
-  /// curvature mostly ends a cold coarse solve in a numerical failure within a few dozen
-  /// iterations; its convexified twin mostly converges, a start the requested grid (with the exact
-  /// Hessian) refines in a few dozen iterations, where a wind continuation from calm air would take
-  /// hundreds (measured: docs/BENCHMARKS.md "A convexified Hessian for the coarse solve").
+  /// once more from the same start with its Hessian convexified while the iterate is far from
+  /// feasible (TranscriptionOptions::convexify_above_defect = kConvexifyAboveDefect) and exact
+  /// near feasible (stage `<name>_convexified`), its result the stage's when it is a good start (or
+  /// was stopped). Far from feasible the exact Hessian's negative curvature mostly ends a cold
+  /// coarse solve in a numerical failure within a few dozen iterations; convexified there, the
+  /// same solve mostly converges, and in the exact Hessian's few last iterations (measured:
+  /// docs/BENCHMARKS.md "The coarse solve convexified far from feasible").
   bool convexified_retry = false;
   /// The start is the solution of a neighbouring problem (a continuation step from the last
   /// lambda's): SolverOptions::warm_from_neighbour.
@@ -398,7 +402,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
       return again;
     };
     if (limits.convexified_retry) {
-      to.convexify_hessian = true;
+      to.convexify_above_defect = kConvexifyAboveDefect;
       PhaseResult convexified = retry(true, false, "_convexified");
       return goodStart(convexified) || stopped(convexified) ? std::move(convexified) : std::move(out);
     }
@@ -1125,8 +1129,8 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
         // (StageLimits::limited_memory_retry; measured: `sweep --seed 2`'s station_calm_17, a
         // restoration failure with the exact Hessian, converges; the requested grid then has the
         // exact one again). Where a continuation follows, its own calm-air start is retried so, and
-        // this solve first once more with the convexified Hessian (StageLimits::convexified_retry),
-        // which mostly saves the continuation.
+        // this solve first once more with the Hessian convexified far from feasible
+        // (StageLimits::convexified_retry), which mostly saves the continuation.
         StageLimits limits{kMaxStageIterations, kCoarseRestoration,
                            fromGround(c) ? o.stage_time_limits.coarse_s : o.stage_time_limits.mid_flight_coarse_s,
                            false, true};

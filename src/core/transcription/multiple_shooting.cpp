@@ -37,7 +37,7 @@ void forEachSegment(int segments, F&& f) {
 }
 
 /// The projection of symmetric `B` onto the positive semidefinite cone, the nearest such matrix in
-/// the Frobenius norm: B's eigenvalues below 0 set to 0 (TranscriptionOptions::convexify_hessian).
+/// the Frobenius norm: B's eigenvalues below 0 set to 0 (TranscriptionOptions::convexify_above_defect).
 template <int D>
 Eigen::Matrix<double, D, D> positiveSemidefinite(const Eigen::Matrix<double, D, D>& B) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>> es(B);
@@ -504,11 +504,13 @@ void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eig
   const int N = intervals(), S = seg_steps_;
   using Block = Eigen::Matrix<double, kLocalDim, kLocalDim>;
   std::vector<Block> blocks(segments_, Block::Zero());
+  std::vector<double> defects(segments_, 0.0);  // each segment's largest, scaled
   // Segment blocks: forward differences of the exact local Lagrangian gradient.
   forEachSegment(segments_, [&](int s) {
     IntervalRollout ro;
     const LocalVector w0 = localVariables(z, s);
     const LocalRow g0 = localLagrangianGradient(s, w0, lambda, ro);
+    defects[s] = (ro.x[S] - nodeState(z, s + 1)).cwiseQuotient(scales_.state).cwiseAbs().maxCoeff();
     Block H = Block::Zero();
     for (int k = s == 0 ? kLocalControlA : 0; k < kLocalDim; ++k) {
       // North and east enter the dynamics and the constraints linearly: no curvature.
@@ -541,7 +543,8 @@ void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eig
       }
     }
   }
-  if (opt_.convexify_hessian) {
+  const bool convexify = *std::max_element(defects.begin(), defects.end()) > opt_.convexify_above_defect;
+  if (convexify) {
     // The first segment's state block is no variable (x_0 is given): not part of its projection.
     blocks[0].topRows<kStateDim>().setZero();
     blocks[0].leftCols<kStateDim>().setZero();
@@ -592,7 +595,7 @@ void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eig
         H.col(q) = (gradient(wp) - gradient(wm)) / (2 * kHessianStep);
       }
       H = (0.5 * (H + H.transpose())).eval();
-      if (opt_.convexify_hessian) H = positiveSemidefinite(H);
+      if (convexify) H = positiveSemidefinite(H);
       for (int a = 0; a < 12; ++a)
         for (int b = 0; b <= a; ++b) values(nz++) = H(a, b);
     }
