@@ -57,9 +57,9 @@ struct TranscriptionOptions {
   /// Lagrangian's Hessian projected onto the positive semidefinite cone (its negative eigenvalues
   /// set to 0); their sum exceeds the exact Hessian by a positive semidefinite matrix. Far from
   /// feasible, where the exact one's negative curvature can end Ipopt's solve in a numerical
-  /// failure, its steps mostly converge (the planner's StageLimits::convexified_retry); near a solution
-  /// Newton's method needs the exact one to converge fast. The problem and its solutions are the
-  /// same: only the steps change.
+  /// failure, its steps mostly converge (the planner's StageLimits::convexified_retry); near a
+  /// solution Newton's method needs the exact one to converge fast. The problem and its solutions
+  /// are the same: only the steps change.
   double convexify_above_defect = std::numeric_limits<double>::infinity();
 };
 

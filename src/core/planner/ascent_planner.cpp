@@ -279,8 +279,9 @@ struct StageLimits {
   /// near feasible (stage `<name>_convexified`), its result the stage's when it is a good start (or
   /// was stopped). Far from feasible the exact Hessian's negative curvature mostly ends a cold
   /// coarse solve in a numerical failure within a few dozen iterations; convexified there, the
-  /// same solve mostly converges, and in the exact Hessian's few last iterations (measured:
-  /// docs/BENCHMARKS.md "The coarse solve convexified far from feasible").
+  /// same solve mostly converges, and with the exact curvature near feasible in fewer iterations
+  /// than convexified throughout (measured: docs/BENCHMARKS.md "The coarse solve convexified far
+  /// from feasible").
   bool convexified_retry = false;
   /// The start is the solution of a neighbouring problem (a continuation step from the last
   /// lambda's): SolverOptions::warm_from_neighbour.
