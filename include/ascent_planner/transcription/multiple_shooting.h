@@ -163,6 +163,9 @@ class MultipleShooting final : public NlpProblem {
   int pathRow(int s, int q, int c) const;
   SegmentGrid grid(int segment) const;
   State nodeState(const Eigen::VectorXd& z, int node) const;
+  /// Segment s's defect rows: its rollout's end `end` less the next node's state, in the scaled
+  /// units s_x (the constraint values of evaluate, read by hessian's convexify_above_defect).
+  State scaledDefect(const Eigen::VectorXd& z, int segment, const State& end) const;
   /// Columns of a segment's local variables (-1 where x_0 is fixed).
   std::array<int, kLocalDim> localColumns(int segment) const;
   LocalVector localVariables(const Eigen::VectorXd& z, int segment) const;

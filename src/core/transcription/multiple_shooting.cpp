@@ -306,6 +306,10 @@ State MultipleShooting::nodeState(const Eigen::VectorXd& z, int node) const {
   return z.segment<kStateDim>(stateCol(node)).cwiseProduct(scales_.state);
 }
 
+State MultipleShooting::scaledDefect(const Eigen::VectorXd& z, int segment, const State& end) const {
+  return (end - nodeState(z, segment + 1)).cwiseQuotient(scales_.state);
+}
+
 double MultipleShooting::finalTime(const Eigen::VectorXd& z) const { return z(timeCol()) * kTimeScale; }
 
 std::vector<Control> MultipleShooting::nodeControls(const Eigen::VectorXd& z) const {
@@ -386,8 +390,7 @@ void MultipleShooting::evaluate(const Eigen::VectorXd& z, bool derivatives, NlpD
 
   // Defects: continuity of each segment's end with the next shooting node.
   for (int s = 0; s < segments_; ++s) {
-    const State end = rollouts_[s].x[S], next = nodeState(z, s + 1);
-    d.constraints.segment<kStateDim>(kStateDim * s) = (end - next).cwiseQuotient(scales_.state);
+    d.constraints.segment<kStateDim>(kStateDim * s) = scaledDefect(z, s, rollouts_[s].x[S]);
     if (!derivatives) continue;
     const LocalJacobian& J = rollouts_[s].S[S];
     for (int a = 0; a < kStateDim; ++a) {
@@ -510,7 +513,7 @@ void MultipleShooting::hessian(const Eigen::VectorXd& z, double sigma, const Eig
     IntervalRollout ro;
     const LocalVector w0 = localVariables(z, s);
     const LocalRow g0 = localLagrangianGradient(s, w0, lambda, ro);
-    defects[s] = (ro.x[S] - nodeState(z, s + 1)).cwiseQuotient(scales_.state).cwiseAbs().maxCoeff();
+    defects[s] = scaledDefect(z, s, ro.x[S]).cwiseAbs().maxCoeff();
     Block H = Block::Zero();
     for (int k = s == 0 ? kLocalControlA : 0; k < kLocalDim; ++k) {
       // North and east enter the dynamics and the constraints linearly: no curvature.
