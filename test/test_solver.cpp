@@ -789,6 +789,32 @@ TEST(Planner, AJetStreamStationWhoseCoarseSolveFailsPlansWithTheConvexifiedHessi
       << stagesSummary(r.stages);
 }
 
+// A jet-stream station (`sweep --seed 1`'s station_jet_8: 20.3 km up, 24.2 km S, 6.5 km W,
+// arriving at 80 deg, eta 10) whose coarse solve from the guess fails with the exact Hessian and
+// whose `coarse_convexified` retry stalls near feasible (it ran to 400 iterations before its cap,
+// 2e-6 from feasible): it stops on kMaxConvexifiedRetryIterations (or, on a slow machine, its
+// seconds first), and the requested grid plans from its point with no wind continuation.
+TEST(Planner, AConvexifiedRetryThatStallsNearFeasibleStopsOnItsIterationLimitAndPlans) {
+  Scenario sc = test::scenarios().get("case2");
+  sc.eta = 10.0;
+  const PlanResult r = planStation(sc, 20285.085799151773, -24180.564160975657, -6463.8599116231126,
+                                   deg2rad(79.964837488751058), deg2rad(26.411102730119921));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  const std::vector<std::string> names = stageNames(r);
+  ASSERT_GE(names.size(), 3u) << stagesSummary(r.stages);
+  EXPECT_EQ(names[0], "coarse");
+  EXPECT_NE(r.stages[0].status, "CONVERGED") << "the first coarse solve planned: pick a harder station";
+  EXPECT_EQ(names[1], "coarse_convexified") << stagesSummary(r.stages);
+  EXPECT_LE(r.stages[1].iterations, kMaxConvexifiedRetryIterations) << stagesSummary(r.stages);
+  EXPECT_TRUE(r.stages[1].status == "ITERATION_LIMIT" || r.stages[1].status == "TIME_LIMIT")
+      << "the retry converged: pick a station whose retry stalls; " << stagesSummary(r.stages);
+  EXPECT_TRUE(startsWith(names[2], "solve")) << stagesSummary(r.stages);
+  EXPECT_TRUE(std::none_of(names.begin(), names.end(), [](const std::string& n) { return startsWith(n, "wind_"); }))
+      << stagesSummary(r.stages);
+}
+
 // A jet-stream station (`sweep --seed 4`'s station_jet_34: 18.6 km up, 1.9 km S, 11.4 km W,
 // arriving at 343 deg, eta 100) whose last requested-grid solve, from the heading continuation's
 // converged end, stalls near feasible at the same t_f (it ran to 400 iterations before the cap):

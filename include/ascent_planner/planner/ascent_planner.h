@@ -44,6 +44,13 @@ struct WarmStart {
 /// verified as it is (docs/BENCHMARKS.md "The requested grid's iterations").
 inline constexpr int kMaxRequestedGridIterations = 150;
 
+/// Iterations at most of the retry of a cold coarse solve with its Hessian convexified far from
+/// feasible (stage `<prefix>coarse_convexified`), from the same guess. One that converges does so
+/// in a few dozen; one that runs past this is stuck near feasible, as the requested grid's solve
+/// can be, and its point is a good start for the requested grid as it is (docs/BENCHMARKS.md "The
+/// convexified retry's iterations").
+inline constexpr int kMaxConvexifiedRetryIterations = 150;
+
 /// Time of each stage of a plan at most, s, on grids of up to 1000 RK4 steps and 201 nodes (a finer
 /// grid's limits grow with its steps and nodes), measured on the 2-core reference machine of
 /// docs/BENCHMARKS.md.
@@ -135,6 +142,8 @@ const char* toString(PlanStatus status);
 /// One phase of a plan (solve, refine, ...), as reported to the user.
 struct StageReport {
   /// "coarse", "coarse_limited_memory" and "coarse_monotone" (its calm-air retries),
+  /// "coarse_convexified" (its retry from the ground in a wind: the Hessian convexified far from
+  /// feasible),
   /// "wind_<lambda>" (the wind continuation; "wind_0_limited_memory" and "wind_0_monotone" its
   /// calm-air retries), "coarse_every_step" (from the ground, after the continuation's calm air:
   /// the coarse solve again with a shooting node at every RK4 step), "solve_screened" (a

@@ -276,12 +276,12 @@ struct StageLimits {
   /// Instead of those retries (with it, limited_memory_retry is not read): such a solve is tried
   /// once more from the same start with its Hessian convexified while the iterate is far from
   /// feasible (TranscriptionOptions::convexify_above_defect = kConvexifyAboveDefect) and exact
-  /// near feasible (stage `<name>_convexified`), its result the stage's when it is a good start (or
-  /// was stopped). Far from feasible the exact Hessian's negative curvature mostly ends a cold
-  /// coarse solve in a numerical failure within a few dozen iterations; convexified there, the
-  /// same solve mostly converges, and with the exact curvature near feasible in fewer iterations
-  /// than convexified throughout (measured: docs/BENCHMARKS.md "The coarse solve convexified far
-  /// from feasible").
+  /// near feasible (stage `<name>_convexified`), in at most kMaxConvexifiedRetryIterations, its
+  /// result the stage's when it is a good start (or was stopped). Far from feasible the exact
+  /// Hessian's negative curvature mostly ends a cold coarse solve in a numerical failure within a
+  /// few dozen iterations; convexified there, the same solve mostly converges, and with the exact
+  /// curvature near feasible in fewer iterations than convexified throughout (measured:
+  /// docs/BENCHMARKS.md "The coarse solve convexified far from feasible").
   bool convexified_retry = false;
   /// The start is the solution of a neighbouring problem (a continuation step from the last
   /// lambda's): SolverOptions::warm_from_neighbour.
@@ -404,6 +404,7 @@ PhaseResult solvePhase(PlanContext& c, NlpSolver& solver, const std::string& nam
     };
     if (limits.convexified_retry) {
       to.convexify_above_defect = kConvexifyAboveDefect;
+      so.max_iterations = std::min(so.max_iterations, kMaxConvexifiedRetryIterations);
       PhaseResult convexified = retry(true, false, "_convexified");
       return goodStart(convexified) || stopped(convexified) ? std::move(convexified) : std::move(out);
     }
