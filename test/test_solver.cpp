@@ -551,6 +551,36 @@ TEST(Planner, AWindContinuationStopsOnABranchItsReplayDoesNotReproduce) {
   EXPECT_NE(stop.detail.find("a branch the replay does not reproduce"), std::string::npos) << stop.detail;
 }
 
+// A jet-stream station (`sweep --seed 8`'s station_jet_0: 15.1 km up, 31.3 km S, 14.7 km W,
+// arriving at 294 deg, minimum time) where the wind is stronger than the airship. Its wind
+// continuation converges at half the wind to a plan whose controls, replayed from the start, end
+// about 0.2 km from the station: less than the 1 km the step in the whole wind is allowed, more
+// than the 50 m the verifier accepts of a plan. A step in part of the wind only starts the next
+// step on its branch (before, the step in the whole wind stopped it, 174 km off), so the
+// continuation stops there, and a later start plans the request.
+TEST(Planner, AWindContinuationStopsInPartOfTheWindOnABranchItsReplayDoesNotReproduce) {
+  const PlanResult r = planStation(test::scenarios().get("case2"), 15088.915506142061, -31267.251391842758,
+                                   -14697.962844673697, deg2rad(293.92606243284143), deg2rad(152.04629116779708));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  const StageReport* stop = findStage(r, "direct_wind_0.5");
+  ASSERT_NE(stop, nullptr) << stagesSummary(r.stages);
+  EXPECT_EQ(stop->status, "IRREPRODUCIBLE") << stagesSummary(r.stages);
+  // The step's replay ended between the verifier's 50 m and the whole wind's 1 km.
+  const std::string end = "its controls end ";
+  const std::size_t at = stop->detail.find(end);
+  ASSERT_NE(at, std::string::npos) << stop->detail;
+  const double miss_km = std::stod(stop->detail.substr(at + end.size()));
+  EXPECT_GT(miss_km, 0.05) << stop->detail;
+  EXPECT_LT(miss_km, 1.0) << stop->detail;
+  // The continuation went no further: no step after it on that route.
+  for (const StageReport& st : r.stages) {
+    EXPECT_NE(st.name, "direct_wind_1") << stagesSummary(r.stages);
+    EXPECT_NE(st.name, "direct_wind_0.75") << stagesSummary(r.stages);
+  }
+}
+
 // A request from a state mid-flight with no plan to start from (case 2's station from 15.0 km
 // up, 70 km east, climbing at the gamma limit heading 225 deg: the jet x0.8 flight of
 // scripts/closed_loop at 7800 s): the guidance law's guess cannot start it, and the wind

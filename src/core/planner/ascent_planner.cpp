@@ -71,8 +71,16 @@ constexpr double kReplayMissM = 50.0;
 /// stations: on the 12 continuations whose plans verified every step ended within 4 m of the
 /// station, on the 19 whose plans the verifier refused the farthest step 10 km or more away, most
 /// of them tens to hundreds; in the ten seeds' sweeps it also stopped 2 of 148 continuations whose
-/// plans had verified (docs/BENCHMARKS.md "Branches the replay does not reproduce").
+/// plans had verified (docs/BENCHMARKS.md "Branches the replay does not reproduce"). That bound is
+/// for the step in the whole wind (lambda = 1), whose point starts the requested grid, whose solve
+/// and polish can still bring it onto a plan the verifier passes (a step 10 m off, one 2.2 km off).
 constexpr double kIrreproducibleStepMissM = 1000.0;
+/// The same bound for a step in part of the wind (lambda < 1), whose point only starts the next
+/// step on the same branch: the miss the verifier accepts of a plan. Measured on 133 jet-stream
+/// stations: every such step that ended farther (8, 81-983 m) was followed by an irreproducible
+/// one, the steps of the continuations whose plans verified ended within 4 m (docs/BENCHMARKS.md
+/// "An irreproducible branch in part of the wind").
+constexpr double kIrreproduciblePartialStepMissM = kReplayMissM;
 /// The stage status of such a step (its solve converged).
 constexpr const char* kIrreproducibleStatus = "IRREPRODUCIBLE";
 /// A first-order residual (optimality_check.h) below this counts as a KKT point.
@@ -566,8 +574,9 @@ bool hopelessFromGuess(const PlanContext& c, const PhaseResult& coarse) {
 /// problem (lambda = 1) by another way, which ends the continuation when it is a good start.
 /// With `check_replay`, a step that converges with some wind (lambda > 0) on a branch the replay
 /// does not reproduce (its controls, replayed from the start on its grid in its wind, end more
-/// than kIrreproducibleStepMissM from the station) ends the continuation: every later step and the
-/// requested grid would only carry that branch on to a plan the verifier refuses.
+/// than kIrreproduciblePartialStepMissM from the station, kIrreproducibleStepMissM in the whole
+/// wind) ends the continuation: every later step and the requested grid would only carry that
+/// branch on to a plan the verifier refuses.
 /// Returns the coarse phase solved at lambda = 1, or nothing with `reached` the largest lambda
 /// solved (-1: not even 0).
 constexpr int kContinuationSolves = 16;
@@ -644,7 +653,7 @@ Continuation continuation(PlanContext& c, NlpSolver& solver, int spi, const Warm
     if (check_replay && next.solver.converged()) {
       const MultipleShooting& m = *next.nlp;
       const double miss = replayMiss(m.model(), m.scenario(), m.schedule(next.solver.z), m.totalSteps());
-      if (miss > kIrreproducibleStepMissM) {
+      if (miss > (lambda < 1.0 ? kIrreproduciblePartialStepMissM : kIrreproducibleStepMissM)) {
         std::ostringstream why;
         why << "; replayed from the start, its controls end " << std::setprecision(3) << miss / 1000.0
             << " km from the station: a branch the replay does not reproduce";
