@@ -78,7 +78,7 @@ constexpr double kIrreproducibleStepMissM = 1000.0;
 /// The same bound for a step in part of the wind (lambda < 1), whose point only starts the next
 /// step on the same branch: the miss the verifier accepts of a plan. Measured on 133 jet-stream
 /// stations: every such step that ended farther (8, 81-983 m) was followed by an irreproducible
-/// one, the steps of the continuations whose plans verified ended within 4 m (docs/BENCHMARKS.md
+/// one, and such steps of the routes that went on to plan ended within 2.4 m (docs/BENCHMARKS.md
 /// "An irreproducible branch in part of the wind").
 constexpr double kIrreproduciblePartialStepMissM = kReplayMissM;
 /// The stage status of such a step (its solve converged).
