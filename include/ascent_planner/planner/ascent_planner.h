@@ -159,7 +159,8 @@ struct StageReport {
   std::string name;
   /// toString(SolverStatus) or the phase's own outcome: "REFINED" / "REFINE_FAILED" (refine),
   /// "IRREPRODUCIBLE" (a wind_<lambda> step that converged on a branch whose replay from the start
-  /// ends kilometres from the station: the continuation stopped there)
+  /// ends more than 50 m from the station in part of the wind, 1 km in the whole wind: the
+  /// continuation stopped there)
   std::string status;
   std::string detail;  ///< the backend's words or the reason
   int nodes = 0;
