@@ -173,7 +173,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_flight PRIVATE ASCENT_TEST_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     ASCENT_TEST_PLAN_CSV="${PROJECT_SOURCE_DIR}/docs/figures/case2.csv")
 
-  # Command line and scripts (plot_ascent, reproduce_paper, sweep_routes, sweep_altitudes), unittest with JUnit output.
+  # Command line and scripts (plot_ascent, reproduce_paper, sweep_routes, sweep_altitudes, sounding_variant),
+  # unittest with JUnit output.
   catkin_run_tests_target("pyunit" test_scripts "pyunit-test_scripts.xml"
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/test_scripts.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pyunit-test_scripts.xml"
     DEPENDENCIES ascent_plan)

@@ -447,6 +447,72 @@ class WindsCommandLine(unittest.TestCase):
             self.assertNotEqual(r.returncode, 0)
             self.assertIn("missing column", r.stderr)
 
+
+class SoundingVariant(unittest.TestCase):
+    """scripts/sounding_variant: a sounding's winds scaled and turned, everything else as read."""
+
+    ROWS = [  # a Wyoming TEXT:LIST table, CRLF as downloaded: two rows with a wind, one without
+        "-----------------------------------------------------------------------------",
+        "   PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV",
+        "    hPa     m      C      C      %    g/kg    deg   knot     K      K      K ",
+        "-----------------------------------------------------------------------------",
+        " 1005.0     88   14.6   11.6     82   8.60    280     17  287.3  311.6  288.8",
+        "  250.0  10350  -47.7  -66.7      9   0.02    350     53  335.0  335.1  335.0",
+        "   14.0  29366  -40.0",
+        "Station elevation: 88.0",
+    ]
+
+    def run_script(self, *args, text=None):
+        with tempfile.TemporaryDirectory() as d:
+            src, out = os.path.join(d, "in.txt"), os.path.join(d, "out.txt")
+            with open(src, "w", newline="") as f:
+                f.write("\r\n".join(self.ROWS) + "\r\n" if text is None else text)
+            r = subprocess.run([PY, os.path.join(ROOT, "scripts", "sounding_variant"), *args, src, out],
+                               capture_output=True, text=True)
+            written = None
+            if os.path.exists(out):
+                with open(out, newline="") as f:
+                    written = f.read()
+        return r, written
+
+    def test_each_wind_is_scaled_and_turned_and_every_other_column_kept(self):
+        r, written = self.run_script("--scale", "1.5", "--rotate-deg", "20")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("2 rows", r.stdout)
+        lines = written.split("\r\n")  # the line endings kept
+        self.assertEqual(lines[:4], self.ROWS[:4])
+        self.assertEqual(lines[4], " 1005.0     88   14.6   11.6     82   8.60    300   25.5  287.3  311.6  288.8")
+        self.assertEqual(lines[5], "  250.0  10350  -47.7  -66.7      9   0.02     10   79.5  335.0  335.1  335.0")
+        self.assertEqual(lines[6:8], self.ROWS[6:8])  # no wind, and the station's lines: as read
+
+    def test_the_planner_reads_the_wind_it_wrote(self):
+        # Twice the wind from the opposite direction: every level's wind vector times -2, and so
+        # are both interpolants (the monotone cubic and the smoothing spline are homogeneous).
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "v.txt")
+            r = subprocess.run([PY, os.path.join(ROOT, "scripts", "sounding_variant"), "--scale", "2",
+                                "--rotate-deg", "180", SOUNDING, out], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            rows = [[list(map(float, l.split(","))) for l in run("wind", "--wind-profile", f, "--step-m",
+                                                                  "500").stdout.splitlines()[1:]]
+                    for f in (SOUNDING, out)]
+        self.assertEqual(len(rows[0]), len(rows[1]))
+        for a, b in zip(*rows):
+            self.assertEqual(a[0], b[0])
+            for k in range(1, 9):
+                self.assertAlmostEqual(b[k], -2.0 * a[k], delta=1e-5)
+
+    def test_bad_input_fails_with_a_message(self):
+        for args, text, message in [
+                (("--scale", "-1"), None, "--scale must be finite and >= 0"),
+                (("--rotate-deg", "nan"), None, "--rotate-deg must be finite"),
+                ((), "no table here\n", "has no sounding rows with a wind"),
+                (("--scale", "1e9"), None, "does not fit a 7-character column")]:
+            r, _ = self.run_script(*args, text=text)
+            self.assertNotEqual(r.returncode, 0, args)
+            self.assertIn(message, r.stderr, args)
+
+
 if __name__ == "__main__":
     import junit_runner
 

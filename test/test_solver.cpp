@@ -581,6 +581,31 @@ TEST(Planner, AWindContinuationStopsInPartOfTheWindOnABranchItsReplayDoesNotRepr
   }
 }
 
+// A refinement the verifier passes on its own grid whose controls, integrated 4x finer, still miss
+// the station (seed 4's station_jet_12: 17.9 km up, 48.5 km N, 14.8 km W, eta = 1): its stage
+// names that miss as the reason it was refused, and the refinement on twice the steps is the plan.
+TEST(Planner, ARefinementTheFinerReplayRefusesNamesItsMiss) {
+  const PlanResult r = planStation(test::scenarios().get("case3"), 17850.984720335655, 48549.131082505686,
+                                   -14829.663513288608, deg2rad(304.8200178812188), deg2rad(264.03881224439471));
+  ASSERT_TRUE(r.success) << r.message;
+  expectPapersTolerances(r.verification);
+  expectFinerReplayOnTarget(r);
+  std::vector<const StageReport*> refines;
+  for (const StageReport& st : r.stages)
+    if (st.name == "refine") refines.push_back(&st);
+  ASSERT_EQ(refines.size(), 2u) << stagesSummary(r.stages);
+  EXPECT_EQ(refines[0]->status, "REFINE_FAILED");
+  EXPECT_NE(refines[0]->detail.find("verified: "), std::string::npos) << refines[0]->detail;
+  const std::string end = "integrated 4x finer the controls end ";
+  const std::size_t at = refines[0]->detail.find(end);
+  ASSERT_NE(at, std::string::npos) << refines[0]->detail;
+  EXPECT_GT(std::stod(refines[0]->detail.substr(at + end.size())), 50.0) << refines[0]->detail;
+  EXPECT_EQ(refines[1]->status, "REFINED");
+  EXPECT_EQ(refines[1]->steps, 2 * refines[0]->steps);
+  EXPECT_EQ(refines[1]->detail.find(end), std::string::npos) << refines[1]->detail;
+  EXPECT_EQ(r.steps, refines[1]->steps);
+}
+
 // A request from a state mid-flight with no plan to start from (case 2's station from 15.0 km
 // up, 70 km east, climbing at the gamma limit heading 225 deg: the jet x0.8 flight of
 // scripts/closed_loop at 7800 s): the guidance law's guess cannot start it, and the wind

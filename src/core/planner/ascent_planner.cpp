@@ -823,6 +823,13 @@ double finerReplayMiss(const PlanContext& c, const ControlSchedule& u, int steps
   return replayMiss(c.model, c.scenario, u, kReplayFactor * steps);
 }
 
+/// The verifier's reason for refusing a plan whose finer replay ends `miss` m from the station.
+std::string finerReplayRefusal(double miss) {
+  std::ostringstream s;
+  s << "integrated " << kReplayFactor << "x finer the controls end " << miss << " m from the station";
+  return s.str();
+}
+
 /// The refinement phase: polishOnGrid on `factor` times the solve's steps, accepted when its
 /// defects and terminal rows are met and the verifier passes it on that grid; reported as a stage.
 std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& c, const PhaseResult& solved,
@@ -832,11 +839,15 @@ std::optional<std::pair<Polished, VerificationReport>> refinePhase(PlanContext& 
   std::optional<VerificationReport> v;
   if (p.equalities)
     v = verifyPlan(c.model, c.scenario, p.nlp->schedule(p.z), p.nlp->totalSteps(), c.options.tolerances);
-  const bool ok = v && v->ok() && finerReplayMiss(c, p.nlp->schedule(p.z), p.nlp->totalSteps()) <= kReplayMissM;
+  // The finer replay only of a plan the verifier passes on its grid; its miss is the reason when
+  // that pass is refused.
+  const double miss = v && v->ok() ? finerReplayMiss(c, p.nlp->schedule(p.z), p.nlp->totalSteps()) : 0.0;
+  const bool ok = v && v->ok() && miss <= kReplayMissM;
   std::ostringstream st;
   st << "violation " << p.polish.initial_violation << " -> " << p.polish.final_violation << " in "
-     << p.polish.iterations << " Gauss-Newton steps; " << (v ? v->summary() : "defects not met")
-     << (p.detail.empty() ? "" : "; " + p.detail);
+     << p.polish.iterations << " Gauss-Newton steps; " << (v ? v->summary() : "defects not met");
+  if (v && v->ok() && !ok) st << "; " << finerReplayRefusal(miss);
+  st << (p.detail.empty() ? "" : "; " + p.detail);
   c.result.stages.push_back({"refine", ok ? "REFINED" : "REFINE_FAILED", st.str(), p.nlp->nodes(), p.nlp->totalSteps(),
                              p.nlp->numConstraints(), p.polish.iterations, p.nlp->finalTime(p.z),
                              p.polish.final_violation, secondsSince(t0)});
@@ -1294,7 +1305,7 @@ PlanResult planOnce(const AirshipDynamics& model, const Scenario& scenario, cons
       const double miss = finerReplayMiss(c, res.schedule, res.steps);
       if (miss > kReplayMissM) {
         status = PlanStatus::kVerificationFailed;
-        msg << "; integrated " << kReplayFactor << "x finer the controls end " << miss << " m from the station";
+        msg << "; " << finerReplayRefusal(miss);
       }
     }
     return finish(status, msg.str());
